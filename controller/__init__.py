@@ -1,0 +1,1 @@
+"""Control laws, robot models, trajectories and linear analysis. No FMI, no I/O."""

@@ -1,0 +1,1 @@
+"""FMU access, the co-simulation master, scenarios, run folders, sweeps and the CLI."""

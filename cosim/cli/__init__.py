@@ -1,0 +1,52 @@
+"""The ``robocosim`` command line.
+
+Each subcommand is a module of this package with ``add_parser(subparsers)``, which
+registers its options, sets ``func`` to a ``run(args) -> int`` and returns its parser. ``main(argv)`` is
+testable in-process; ``entrypoint()`` only calls it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import traceback
+
+from cosim.errors import RobocosimError
+
+#: Subcommand modules, in the order ``robocosim --help`` lists them.
+SUBCOMMANDS = ("build_fmus",)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="robocosim",
+        description="Co-simulate adaptive task-space robot controllers against plant FMUs.",
+    )
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in SUBCOMMANDS:
+        command = importlib.import_module(f"cosim.cli.{name}").add_parser(sub)
+        command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                             help="show tracebacks on errors")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI on ``argv``; return the exit code (0 ok, 1 run failed, 2 bad input)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except RobocosimError as exc:
+        if args.debug:
+            traceback.print_exc()
+        print(f"error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("error: interrupted", file=sys.stderr)
+        return 130
+
+
+def entrypoint() -> None:
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,56 @@
+"""Every error robocosim raises on purpose, in one place.
+
+Each subclasses a builtin so that callers may catch either; each message says what was
+wrong, where, and what was expected. The CLI prints ``error: <message>`` and exits with
+:attr:`RobocosimError.exit_code`.
+"""
+
+from __future__ import annotations
+
+
+class RobocosimError(Exception):
+    """Base class. ``exit_code`` is what the CLI returns for it."""
+
+    exit_code = 2
+
+
+class ScenarioError(RobocosimError, ValueError):
+    """A scenario (file, key or value) is malformed; the message names file and key."""
+
+
+class PortMapError(RobocosimError, ValueError):
+    """A port map does not fit the FMU it is applied to."""
+
+
+class FmuError(RobocosimError, RuntimeError):
+    """An FMU could not be opened, or an FMI call failed.
+
+    Attributes
+    ----------
+    fmu : str
+        The FMU's file name (or model name).
+    function : str or None
+        The FMI function that failed, e.g. ``fmi2DoStep``.
+    time : float or None
+        The simulation time of the failing call (s).
+    """
+
+    exit_code = 1
+
+    def __init__(self, message: str, *, fmu: str = "", function: str | None = None,
+                 time: float | None = None):
+        where = [fmu] if fmu else []
+        if function:
+            where.append(function)
+        if time is not None:
+            where.append(f"t={time:.6g} s")
+        super().__init__(f"{': '.join(where)}: {message}" if where else message)
+        self.fmu, self.function, self.time = fmu, function, time
+
+
+class BuildError(RobocosimError, RuntimeError):
+    """The bundled FMUs could not be compiled (missing compiler, compiler error)."""
+
+
+class RunFolderError(RobocosimError, ValueError):
+    """A run folder is missing files or holds something unreadable."""
