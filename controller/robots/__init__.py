@@ -6,7 +6,7 @@
 
 from __future__ import annotations
 
-from controller.robots import planar2r
+from controller.robots import elbow3r, planar2r
 from controller.robots.base import (
     Kernels,
     RobotModel,
@@ -21,7 +21,7 @@ from controller.robots.base import (
     register,
 )
 
-MODELS: dict[str, RobotModel] = {m.name: m for m in (planar2r.MODEL,)}
+MODELS: dict[str, RobotModel] = {m.name: m for m in (planar2r.MODEL, elbow3r.MODEL)}
 
 
 def get(name: str) -> RobotModel:
