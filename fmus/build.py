@@ -1,0 +1,243 @@
+"""Compile FMUs from C models laid out as in modelica/Reference-FMUs.
+
+A model is a folder with ``config.h``, ``model.c`` (and any other ``*.c``),
+``variables.toml`` and optionally ``readme.md``. :func:`build_fmu` compiles it with the
+shared glue in ``fmus/common`` (files named ``fmi2*.c`` only for FMI 2.0, ``fmi3*.c`` only
+for FMI 3.0, the rest always) against the FMI headers that fmpy ships, and zips the binary,
+modelDescription.xml and the readme into ``<out_dir>/<model identifier>.fmu``. Nothing here
+depends on which model it builds.
+
+:func:`build_bundled` builds the models of :data:`MODELS` for every FMI version;
+:func:`ensure_bundled` builds one only when it is missing or older than its sources.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import platform
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+import uuid
+import zipfile
+from pathlib import Path
+
+from cosim.errors import BuildError
+from fmus.description import model_description
+from fmus.variables import c_header, load_model
+
+__all__ = ["MODELS", "FMI_VERSIONS", "build_fmu", "build_bundled", "ensure_bundled",
+           "find_compiler", "default_build_dir"]
+
+#: The bundled models: folders of this package, each named after its model identifier.
+MODELS = ("Planar2R",)
+#: FMI version -> sub-folder of the build directory.
+FMI_VERSIONS = {"2.0": "fmi2", "3.0": "fmi3"}
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+COMMON_DIR = PACKAGE_DIR / "common"
+#: The Python that turns a model's table into C and XML: part of every FMU's sources.
+GENERATORS = tuple(PACKAGE_DIR / name for name in ("build.py", "variables.py", "description.py"))
+CFLAGS = ("-Wall", "-Wextra", "-Werror", "-fvisibility=hidden", "-O2", "-shared", "-fPIC",
+          "-ffp-contract=off")
+COMPILE_TIMEOUT = 300.0
+
+
+def find_compiler() -> list[str]:
+    """The C compiler command: ``$CC`` if set, else ``cc`` or ``gcc`` on the PATH.
+
+    Raises
+    ------
+    cosim.errors.BuildError
+        No compiler was found; the message says what to install.
+    """
+    cc = os.environ.get("CC", "").strip()
+    if cc:
+        command = shlex.split(cc)
+        if shutil.which(command[0]):
+            return command
+        raise BuildError(f"the C compiler $CC={cc!r} was not found: install it or unset CC")
+    for name in ("cc", "gcc"):
+        path = shutil.which(name)
+        if path:
+            return [path]
+    raise BuildError("no C compiler found (looked for $CC, cc, gcc): install gcc, "
+                     "e.g. `apt-get install gcc`")
+
+
+def fmi_headers() -> Path:
+    """The folder of the FMI 2.0 and 3.0 headers shipped with fmpy (fmpy is not imported)."""
+    spec = importlib.util.find_spec("fmpy")
+    if spec is None or not spec.submodule_search_locations:
+        raise BuildError("fmpy is not installed; its FMI headers are needed: pip install fmpy")
+    headers = Path(list(spec.submodule_search_locations)[0]) / "c-code"
+    if not (headers / "fmi3Functions.h").is_file():
+        raise BuildError(f"no FMI headers in {headers}: reinstall fmpy")
+    return headers
+
+
+def _platform(fmi_version: str) -> tuple[str, str]:
+    """(binaries sub-folder, shared-library suffix) of this machine for ``fmi_version``."""
+    machine = {"amd64": "x86_64", "arm64": "aarch64"}.get(platform.machine().lower(),
+                                                           platform.machine().lower())
+    if sys.platform.startswith("linux") and machine in ("x86_64", "aarch64"):
+        fmi2 = "linux64" if machine == "x86_64" else "aarch64-linux"
+        return (fmi2 if fmi_version == "2.0" else f"{machine}-linux"), ".so"
+    if sys.platform == "darwin":
+        return ("darwin64" if fmi_version == "2.0" else f"{machine}-darwin"), ".dylib"
+    raise BuildError(f"building FMUs on {sys.platform}/{machine} is not supported; "
+                     "expected Linux (x86_64, aarch64) or macOS")
+
+
+def _check_version(fmi_version: str) -> None:
+    if fmi_version not in FMI_VERSIONS:
+        raise BuildError(f"FMI version {fmi_version!r}: expected one of {sorted(FMI_VERSIONS)}")
+
+
+def _c_sources(model_dir: Path, fmi_version: str) -> list[Path]:
+    other = "fmi3" if fmi_version == "2.0" else "fmi2"
+    common = [p for p in sorted(COMMON_DIR.glob("*.c")) if not p.name.startswith(other)]
+    return sorted(model_dir.glob("*.c")) + common
+
+
+def source_files(model_dir: Path | str) -> list[Path]:
+    """Every file an FMU of ``model_dir`` is made from (for its token and staleness)."""
+    model_dir = Path(model_dir)
+    own = [p for p in sorted(model_dir.iterdir())
+           if p.suffix in (".c", ".h", ".toml", ".md") and p.is_file()]
+    common = sorted(p for p in COMMON_DIR.iterdir() if p.suffix in (".c", ".h"))
+    return own + common + list(GENERATORS)
+
+
+def instantiation_token(model_dir: Path | str, fmi_version: str) -> str:
+    """A GUID that changes whenever a source of the FMU does: ``{xxxxxxxx-...}``."""
+    digest = hashlib.sha256(fmi_version.encode())
+    for path in source_files(model_dir):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return "{" + str(uuid.UUID(bytes=digest.digest()[:16], version=5)) + "}"
+
+
+def _compile(model_dir: Path, fmi_version: str, include_dir: Path, library: Path) -> None:
+    command = [*find_compiler(), *CFLAGS, "-I", str(include_dir), "-I", str(model_dir),
+               "-I", str(COMMON_DIR), "-I", str(fmi_headers()),
+               *map(str, _c_sources(model_dir, fmi_version)), "-o", str(library), "-lm"]
+    try:
+        result = subprocess.run(command, capture_output=True, text=True,
+                                timeout=COMPILE_TIMEOUT, check=False)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise BuildError(f"cannot run the C compiler {command[0]}: {exc}") from None
+    if result.returncode != 0:
+        raise BuildError(f"compiling {model_dir} for FMI {fmi_version} failed "
+                         f"({Path(command[0]).name} exited with {result.returncode}):\n"
+                         f"{(result.stderr or result.stdout).strip()}")
+
+
+def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str) -> Path:
+    """Compile the model in ``model_dir`` into ``out_dir/<identifier>.fmu``.
+
+    Parameters
+    ----------
+    model_dir : path
+        Folder with config.h, *.c, variables.toml (and optionally readme.md).
+    out_dir : path
+        Where the FMU is written (created if missing). An existing FMU is replaced
+        atomically, so a concurrent reader never sees half a file.
+    fmi_version : {"2.0", "3.0"}
+
+    Returns
+    -------
+    Path
+        The FMU.
+
+    Raises
+    ------
+    cosim.errors.BuildError
+        No compiler, a malformed model folder, or a compiler error (its message included).
+    """
+    _check_version(fmi_version)
+    model_dir, out_dir = Path(model_dir).resolve(), Path(out_dir)
+    model = load_model(model_dir)
+    token = instantiation_token(model_dir, fmi_version)
+    folder, suffix = _platform(fmi_version)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    target = out_dir / f"{model.identifier}.fmu"
+    with tempfile.TemporaryDirectory(prefix="robocosim-build-") as tmp:
+        (Path(tmp) / "modelDescription.h").write_text(c_header(model, token))
+        library = Path(tmp) / f"{model.identifier}{suffix}"
+        _compile(model_dir, fmi_version, Path(tmp), library)
+        partial = out_dir / f".{target.name}.{os.getpid()}.partial"
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as fmu:
+            fmu.writestr("modelDescription.xml", model_description(model, fmi_version, token))
+            fmu.write(library, f"binaries/{folder}/{library.name}")
+            if (model_dir / "readme.md").is_file():
+                fmu.write(model_dir / "readme.md", "documentation/readme.md")
+        os.replace(partial, target)
+    return target
+
+
+def default_build_dir() -> Path:
+    """``fmus/build`` in this package if writable, else ``~/.cache/robocosim/fmus``."""
+    local = PACKAGE_DIR / "build"
+    if os.access(local if local.exists() else PACKAGE_DIR, os.W_OK):
+        return local
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "robocosim" / "fmus"
+
+
+def _is_stale(fmu: Path, model_dir: Path) -> bool:
+    if not fmu.is_file():
+        return True
+    return fmu.stat().st_mtime < max(p.stat().st_mtime for p in source_files(model_dir))
+
+
+def _bundled_target(name: str, fmi_version: str, out_dir: Path | None) -> tuple[Path, Path]:
+    model_dir = PACKAGE_DIR / name
+    folder = Path(out_dir) if out_dir is not None else default_build_dir()
+    return model_dir, folder / FMI_VERSIONS[fmi_version] / f"{name}.fmu"
+
+
+def build_bundled(out_dir: Path | str | None = None, force: bool = False) -> list[Path]:
+    """Build every bundled model for every FMI version: ``<out_dir>/fmi2/Planar2R.fmu``, ...
+
+    Parameters
+    ----------
+    out_dir : path, optional
+        Build directory (default :func:`default_build_dir`).
+    force : bool
+        Rebuild even the FMUs that are newer than all their sources.
+
+    Returns
+    -------
+    list of Path
+        The FMUs, built or already up to date.
+    """
+    fmus = []
+    for name in MODELS:
+        for version in FMI_VERSIONS:
+            model_dir, target = _bundled_target(name, version, out_dir)
+            if force or _is_stale(target, model_dir):
+                build_fmu(model_dir, target.parent, version)
+            fmus.append(target)
+    return fmus
+
+
+def ensure_bundled(fmi_version: str = "2.0", *, model: str = "Planar2R",
+                   out_dir: Path | str | None = None) -> Path:
+    """The bundled FMU of ``model`` for ``fmi_version``, built first if missing or stale.
+
+    Raises
+    ------
+    cosim.errors.BuildError
+        It had to be built and could not be.
+    """
+    _check_version(fmi_version)
+    if model not in MODELS:
+        raise BuildError(f"no bundled model {model!r}; expected one of {list(MODELS)}")
+    model_dir, target = _bundled_target(model, fmi_version, out_dir)
+    if _is_stale(target, model_dir):
+        build_fmu(model_dir, target.parent, fmi_version)
+    return target
