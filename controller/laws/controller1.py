@@ -1,0 +1,112 @@
+"""Adaptive Controller I (paper Sec. III-A): inverse-Jacobian feedback, eqs. (6)-(13).
+
+    qr_d  = J_hat^-1 (xd_d - alpha dx)                               (6)
+    qr_dd = J_hat^-1 (xdd_d - alpha dx' - J_hat' qr_d)                (7)
+    s     = qd - qr_d                                                 (8)
+    tau   = -K s + Y_d(q, qd, qr_d, qr_dd) ahat_d                     (11)
+    ahat_d' = -Gamma_d Y_d^T(q, qd, qr_d, qr_dd) s                    (12)
+    ahat_k' = Gamma_k Y_k^T(q, qr_d) [(beta/alpha) dx' + dx]          (13)
+
+with dx = x - x_d and dx' = xd - xd_d from the task-space sensor, and the analytic
+J_hat' = dJ/dt(q, qd, ahat_k) + J(q, ahat_k').
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from controller._jit import jit
+from controller.laws.base import LawSpec, Projection, register_law
+from controller.laws import checks
+from controller.laws.common import (
+    dynamic_update, factor_jacobian, finite_status, jacobian_hat_dot, kinematic_rate,
+    measurement, reference, reference_acceleration_inverse, reference_velocity_inverse,
+    singular_step, write_diagnostics,
+)
+from controller.laws.linalg import matvec
+from controller.laws.projection import project_rate, restore
+from controller.robots.base import Y_d
+
+
+class Controller1(NamedTuple):
+    """Parameters of Adaptive Controller I.
+
+    Attributes
+    ----------
+    robot : NamedTuple
+        Robot token.
+    K : (n, n) ndarray
+        Joint-space feedback gain (N.m.s/rad), symmetric positive definite.
+    alpha : float
+        Task-space error gain (1/s), > 0.
+    beta : float
+        Weight of dx' in the kinematic adaptation (13), in [0, 1].
+    Gamma_d : (p_d, p_d) ndarray
+        Dynamic adaptation gain, symmetric positive semidefinite (0 turns it off).
+    Gamma_k : (p_k, p_k) ndarray
+        Kinematic adaptation gain, symmetric positive semidefinite.
+    projection : Projection
+        Remark 4 projection of ahat_k (disabled by default).
+    """
+
+    robot: tuple
+    K: np.ndarray
+    alpha: float
+    beta: float
+    Gamma_d: np.ndarray
+    Gamma_k: np.ndarray
+    projection: Projection
+
+
+@jit
+def kernel(p, theta, y, r, h, u, theta_next, diag):
+    """One step of Controller I; see the module docstring. Returns the status code."""
+    q, qd, x, xd = measurement(y)
+    x_d, xd_d, xdd_d = reference(r)
+    p_d = p.Gamma_d.shape[0]
+    ahat_d = theta[:p_d]
+    ahat_k, restored = restore(p.robot, p.projection, q, theta[p_d:])
+    dx, dx_dot = x - x_d, xd - xd_d
+    J_hat, LU, piv, det, singular = factor_jacobian(p.robot, q, ahat_k)
+    if singular:
+        return singular_step(u, theta, theta_next, diag, dx, dx_dot, det)
+    qr_d = reference_velocity_inverse(LU, piv, xd_d, dx, p.alpha)
+    ahat_k_dot = kinematic_rate(p.robot, p.Gamma_k, q, qr_d, (p.beta / p.alpha) * dx_dot + dx)
+    J_hat_dot = jacobian_hat_dot(p.robot, q, qd, ahat_k, ahat_k_dot)
+    qr_dd = reference_acceleration_inverse(LU, piv, xdd_d - p.alpha * dx_dot, J_hat_dot, qr_d)
+    s = qd - qr_d
+    Yd = Y_d(p.robot, q, qd, qr_d, qr_dd)
+    u[:] = -matvec(p.K, s) + matvec(Yd, ahat_d)
+    theta_next[:p_d] = dynamic_update(ahat_d, p.Gamma_d, Yd, s, h)
+    ahat_k_next, projected = project_rate(p.robot, p.projection, q, ahat_k, ahat_k_dot, h)
+    theta_next[p_d:] = ahat_k_next
+    write_diagnostics(diag, dx, dx_dot, s, det, restored | projected)
+    return finite_status(u, theta_next)
+
+
+register_law(Controller1, kernel)
+
+
+def make_params(model, *, K, alpha, beta, Gamma_d, Gamma_k, projection=None) -> Controller1:
+    """Controller I's parameters for ``model``; scalars gains mean multiples of I."""
+    return Controller1(
+        model.token,
+        checks.gain("K", K, model.n),
+        checks.positive("alpha", alpha),
+        checks.unit_interval("beta", beta),
+        checks.gain("Gamma_d", Gamma_d, model.n_ad, semi=True),
+        checks.gain("Gamma_k", Gamma_k, model.n_ak, semi=True),
+        checks.projection(model, projection),
+    )
+
+
+SPEC = LawSpec(
+    name="controller1",
+    title="Adaptive Controller I",
+    equations="(6), (7), (8), (11), (12), (13)",
+    command="torque",
+    make_params=make_params,
+    gains=("K", "alpha", "beta", "Gamma_d", "Gamma_k", "projection"),
+)

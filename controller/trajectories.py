@@ -1,0 +1,125 @@
+"""Desired task-space trajectories with analytic first and second derivatives.
+
+A trajectory maps an array of times (s) to an (N, 3n) array of rows [x_d, xd_d, xdd_d]
+(m, m/s, m/s2): the layout of the laws' reference input ``r``. Evaluation is vectorised,
+so that the co-simulation master samples a whole block of steps in one call.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Circle:
+    """x_d(t) = center + radius [cos(omega t + phase), sin(omega t + phase)] (planar).
+
+    The paper's Sec. V trajectory is ``Circle((1.6754, 3.9950), 0.3, pi)``. For n > 2 the
+    circle lies in the plane of the first two task coordinates and the others stay at
+    ``center``.
+    """
+
+    center: tuple[float, ...]
+    radius: float
+    omega: float
+    phase: float = 0.0
+
+    def __post_init__(self):
+        if len(self.center) < 2:
+            raise ValueError(f"circle: expected a center with at least 2 coordinates, "
+                             f"got {len(self.center)}")
+        for name in ("radius", "omega", "phase"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"circle: expected a finite {name}, got {getattr(self, name)}")
+
+    @property
+    def n(self) -> int:
+        return len(self.center)
+
+    def sample(self, t) -> np.ndarray:
+        """Rows [x_d, xd_d, xdd_d] at the times ``t`` (s)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        n, w, rho = self.n, self.omega, self.radius
+        ang = w * t + self.phase
+        c, s = np.cos(ang), np.sin(ang)
+        out = np.zeros((t.size, 3 * n))
+        out[:, :n] = self.center
+        out[:, 0] += rho * c
+        out[:, 1] += rho * s
+        out[:, n] = -rho * w * s
+        out[:, n + 1] = rho * w * c
+        out[:, 2 * n] = -rho * w * w * c
+        out[:, 2 * n + 1] = -rho * w * w * s
+        return out
+
+
+@dataclass(frozen=True)
+class PointToPoint:
+    """Minimum-jerk move from ``start`` to ``goal`` over [t0, t0 + duration], then hold.
+
+    x_d = start + (goal - start) p(tau), tau = (t - t0) / duration clipped to [0, 1],
+    p(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5: velocity and acceleration are zero at both ends,
+    so the reference is twice continuously differentiable.
+    """
+
+    start: tuple[float, ...]
+    goal: tuple[float, ...]
+    duration: float
+    t0: float = 0.0
+
+    def __post_init__(self):
+        if len(self.start) != len(self.goal):
+            raise ValueError(f"point_to_point: start has {len(self.start)} coordinates, "
+                             f"goal {len(self.goal)}")
+        if not self.duration > 0:
+            raise ValueError(f"point_to_point: expected a positive duration, "
+                             f"got {self.duration}")
+
+    @property
+    def n(self) -> int:
+        return len(self.start)
+
+    def sample(self, t) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        T = self.duration
+        tau = np.clip((t - self.t0) / T, 0.0, 1.0)
+        moving = (t > self.t0) & (t < self.t0 + T)
+        p = tau**3 * (10 - 15 * tau + 6 * tau**2)
+        dp = np.where(moving, 30 * tau**2 * (1 - tau) ** 2 / T, 0.0)
+        ddp = np.where(moving, 60 * tau * (1 - tau) * (1 - 2 * tau) / T**2, 0.0)
+        delta = np.subtract(self.goal, self.start)
+        return np.hstack([self.start + np.outer(p, delta), np.outer(dp, delta),
+                          np.outer(ddp, delta)])
+
+
+KINDS = {"circle": Circle, "point_to_point": PointToPoint}
+
+
+def from_mapping(spec: Mapping) -> Circle | PointToPoint:
+    """A trajectory from a scenario table ``{"kind": "circle", "center": [...], ...}``.
+
+    Raises
+    ------
+    ValueError
+        Naming the unknown kind or the bad field.
+    """
+    spec = dict(spec)
+    kind = spec.pop("kind", None)
+    if kind not in KINDS:
+        raise ValueError(f"trajectory.kind: expected one of {sorted(KINDS)}, got {kind!r}")
+    cls = KINDS[kind]
+    fields = set(cls.__dataclass_fields__)
+    unknown = set(spec) - fields
+    if unknown:
+        raise ValueError(f"trajectory ({kind}): unknown key {sorted(unknown)}; "
+                         f"expected some of {sorted(fields)}")
+    try:
+        args = {k: tuple(float(x) for x in v) if isinstance(v, (list, tuple)) else float(v)
+                for k, v in spec.items()}
+        return cls(**args)
+    except TypeError as exc:
+        raise ValueError(f"trajectory ({kind}): {exc}") from None
