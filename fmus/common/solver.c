@@ -1,8 +1,11 @@
 /* Co-Simulation for every model: doStep holds the inputs and advances the states with
- * fixed-step RK4 at SOLVER_STEP (config.h), over the model's calculateDerivatives. */
+ * fixed-step RK4 at SOLVER_STEP (config.h, needed only with CO_SIMULATION), over the
+ * model's calculateDerivatives. */
 #include <math.h>
 
 #include "model.h"
+
+#ifdef CO_SIMULATION
 
 /* A communication point this close to the FMU's time (in solver steps) is the same point. */
 #define TIME_TOLERANCE 1e-6
@@ -78,3 +81,14 @@ Status doStep(ModelInstance *comp, const char *function, double currentCommunica
     comp->isDirtyValues = true;
     return OK;
 }
+
+#else /* a Model Exchange only FMU: no instance is ever in StepMode */
+
+Status doStep(ModelInstance *comp, const char *function, double currentCommunicationPoint,
+              double communicationStepSize) {
+    (void)currentCommunicationPoint;
+    (void)communicationStepSize;
+    return comp ? unsupported(comp, function) : Error;
+}
+
+#endif
