@@ -25,7 +25,8 @@ PLANT_TABLE = {
     "l1": ("parameter", "m", 2.0), "l2": ("parameter", "m", 2.0),
     "m1": ("parameter", "kg", 1.0), "m2": ("parameter", "kg", 0.75),
     "lc1": ("parameter", "m", 1.0), "lc2": ("parameter", "m", 1.0),
-    "I1": ("parameter", "kg.m2", 1.0 * 2.0**2 / 12), "I2": ("parameter", "kg.m2", 0.75 * 2.0**2 / 12),
+    "I1": ("parameter", "kg.m2", 1.0 * 2.0**2 / 12),
+    "I2": ("parameter", "kg.m2", 0.75 * 2.0**2 / 12),
     "tool_length": ("parameter", "m", 1.6), "tool_mass": ("parameter", "kg", 1.2),
     "tool_angle": ("parameter", "rad", math.pi / 6),
     "tool_inertia": ("parameter", "kg.m2", 1.2 * 1.6**2 / 12),
@@ -57,7 +58,7 @@ def test_variables_are_exactly_plant_md_table(fmu):
             assert v.start is None, name
         else:
             assert float(v.start) == start, name
-    assert variables["input_mode"].type == "Integer" if fmu.version == "2.0" else "Int32"
+    assert variables["input_mode"].type == ("Integer" if fmu.version == "2.0" else "Int32")
     others = {n: v.causality for n, v in variables.items() if n not in interface}
     expected = {n: "local" for n in ME_LOCALS}
     if fmu.version == "3.0":
