@@ -169,14 +169,26 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str) -> P
         (Path(tmp) / "modelDescription.h").write_text(c_header(model, token))
         library = Path(tmp) / f"{model.identifier}{suffix}"
         _compile(model_dir, fmi_version, Path(tmp), library)
-        partial = out_dir / f".{target.name}.{os.getpid()}.partial"
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as fmu:
-            fmu.writestr("modelDescription.xml", model_description(model, fmi_version, token))
-            fmu.write(library, f"binaries/{folder}/{library.name}")
-            if (model_dir / "readme.md").is_file():
-                fmu.write(model_dir / "readme.md", "documentation/readme.md")
-        os.replace(partial, target)
+        files = {f"binaries/{folder}/{library.name}": library,
+                 "documentation/readme.md": model_dir / "readme.md"}
+        _write_zip(target, model_description(model, fmi_version, token), files)
     return target
+
+
+def _write_zip(target: Path, xml: bytes, files: dict[str, Path]) -> None:
+    """Zip ``xml`` and the existing ``files`` (archive name -> path) into ``target`` at once."""
+    fd, name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".partial")
+    os.close(fd)
+    try:
+        with zipfile.ZipFile(name, "w", zipfile.ZIP_DEFLATED) as fmu:
+            fmu.writestr("modelDescription.xml", xml)
+            for arcname, path in files.items():
+                if path.is_file():
+                    fmu.write(path, arcname)
+        os.replace(name, target)
+    finally:
+        if os.path.exists(name):
+            os.unlink(name)
 
 
 def default_build_dir() -> Path:

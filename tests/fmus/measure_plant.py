@@ -1,7 +1,7 @@
 """Measure the bundled plant FMU: twin agreement, energy drift, cost of one step.
 
-Run ``python -m tests.fmus.measure_plant [--out DIR]``: builds the FMUs into a temporary folder (or
-DIR), then prints
+Run ``python -m tests.fmus.measure_plant [--out DIR]``: builds the FMUs into a temporary
+folder (or DIR), then prints
 
 - the largest joint-angle difference between the FMU and :class:`fmus.twin.Planar2RTwin`
   over 10 s of a torque profile at 5 ms steps (FMI 2.0 and 3.0);
@@ -146,7 +146,8 @@ def step_cost(path: Path, version: str, unzipdir: Path, n: int = 20000) -> dict[
 def main(argv: list[str] | None = None) -> int:
     from fmus.build import build_bundled
 
-    parser = argparse.ArgumentParser(prog="python -m tests.fmus.measure_plant", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m tests.fmus.measure_plant",
+                                     description=__doc__)
     parser.add_argument("--out", type=Path, default=None, help="build directory")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
