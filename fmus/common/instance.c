@@ -79,19 +79,22 @@ ModelInstance *createInstance(const char *function, const char *instanceName,
     comp->logAdapter = logAdapter;
     comp->logger = logger;
     comp->environment = environment;
-    if (!comp->instanceName || !token || strcmp(token, INSTANTIATION_TOKEN) != 0 ||
-        !supports(type)) {
-        if (!supports(type))
-            logError(comp, "%s: this FMU does not support %s", function,
-                     type == ModelExchange ? "Model Exchange" : "Co-Simulation");
-        else
-            logError(comp, "%s: instantiation token %s does not match the FMU's %s", function,
-                     token ? token : "(null)", INSTANTIATION_TOKEN);
+    if (!comp->instanceName) {
         freeInstance(comp);
         return NULL;
     }
-    resetInstance(comp);
-    return comp;
+    if (!supports(type)) {
+        logError(comp, "%s: this FMU does not support %s", function,
+                 type == ModelExchange ? "Model Exchange" : "Co-Simulation");
+    } else if (!token || strcmp(token, INSTANTIATION_TOKEN) != 0) {
+        logError(comp, "%s: instantiation token %s does not match the FMU's %s", function,
+                 token ? token : "(null)", INSTANTIATION_TOKEN);
+    } else {
+        resetInstance(comp);
+        return comp;
+    }
+    freeInstance(comp);
+    return NULL;
 }
 
 void freeInstance(ModelInstance *comp) {

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from cosim.cli import main
@@ -89,3 +89,16 @@ def test_the_glue_builds_a_model_exchange_only_model_with_other_names(tmp_path, 
     result = simulate_fmu(str(fmu), stop_time=1.0, output_interval=0.1,
                           relative_tolerance=1e-10, start_values={"rate": 3.0})
     np.testing.assert_allclose(result["x"], np.exp(-3.0 * result["time"]), rtol=1e-6)
+
+
+def test_a_model_exchange_only_fmu_refuses_co_simulation(tmp_path):
+    from fmpy.fmi3 import FMU3Slave
+
+    fmu = build_fmu(DECAY, tmp_path, "3.0")
+    md = read_model_description(str(fmu))
+    messages = []
+    slave = FMU3Slave(guid=md.guid, unzipDirectory=extract(str(fmu), str(tmp_path / "x")),
+                      modelIdentifier="Decay")
+    with pytest.raises(Exception, match="instantiate"):
+        slave.instantiate(logMessage=lambda env, status, cat, msg: messages.append(msg))
+    assert messages == [b"fmi3InstantiateCoSimulation: this FMU does not support Co-Simulation"]

@@ -118,3 +118,17 @@ def test_unsupported_function_returns_an_error_with_a_message(built_fmus):
     with pytest.raises(FMICallException):
         plant.slave.getFMUState()
     assert "fmi3GetFMUState: not supported" in plant.messages
+
+
+def test_outputs_in_initialization_mode_follow_the_start_parameters(fmu):
+    plant = Plant(fmu)
+    if fmu.version == "2.0":
+        plant.slave.setupExperiment(startTime=0.0)
+        plant.slave.enterInitializationMode()
+    else:
+        plant.slave.enterInitializationMode(startTime=0.0)
+    plant.set_reals({"q1_start": 0.0, "q2_start": 0.0, "tool_angle": 0.0})
+    x1, x2 = plant.get_reals(["x1", "x2"])
+    assert (x1, x2) == (2.0 + 2.0 + 1.6, 0.0)  # arm and tool stretched along x
+    plant.slave.exitInitializationMode()
+    assert plant.get_reals(["q1"])[0] == 0.0
