@@ -86,8 +86,9 @@ def test_the_glue_builds_a_model_exchange_only_model_with_other_names(tmp_path, 
     assert validate_fmu(str(fmu)) == []
     md = read_model_description(str(fmu))
     assert md.coSimulation is None and md.modelExchange.modelIdentifier == "Decay"
-    result = simulate_fmu(str(fmu), stop_time=1.0, output_interval=0.1,
-                          relative_tolerance=1e-10, start_values={"rate": 3.0})
+    result = simulate_fmu(extract(str(fmu), str(tmp_path / "x")), stop_time=1.0,
+                          output_interval=0.1, relative_tolerance=1e-10,
+                          start_values={"rate": 3.0})
     np.testing.assert_allclose(result["x"], np.exp(-3.0 * result["time"]), rtol=1e-6)
 
 

@@ -115,7 +115,7 @@ def test_servo_mode_agrees_with_twin(fmu):
 def test_model_exchange_run_agrees_with_co_simulation(built_fmus, version):
     fmu = built_fmus[version]
     start = {"tau1": 1.5, "tau2": -0.8, **DAMPING}
-    me = simulate_fmu(str(fmu.path), fmi_type="ModelExchange", stop_time=2.0,
+    me = simulate_fmu(str(fmu.unzipdir), fmi_type="ModelExchange", stop_time=2.0,
                       output_interval=0.1, relative_tolerance=1e-10, start_values=start,
                       output=["q1", "q2", "x1", "x2"])
     cs = run(Plant(fmu, reals=start).initialize(), lambda t: {}, H, round(2.0 / H))
