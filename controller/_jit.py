@@ -40,3 +40,16 @@ if not os.environ.get("NUMBA_CACHE_DIR"):
 #: inf/nan as numpy does (never ZeroDivisionError), so that divergence is detected and
 #: reported by the caller instead of raising inside a kernel.
 jit = functools.partial(numba.njit, cache=True, error_model="numpy")
+
+
+def compiled_for(dispatcher, *args):
+    """The compiled entry point of ``dispatcher`` for the types of ``args``.
+
+    Calling a numba dispatcher resolves the argument types on every call, which costs
+    microseconds for tuple arguments (a law's parameters). A loop that calls one kernel
+    with the same argument types millions of times resolves them once here and calls the
+    returned function directly; it must keep passing arguments of exactly these types.
+    """
+    dispatcher(*args)  # compile (or load from the cache) for these types
+    signature = tuple(dispatcher.typeof_pyval(a) for a in args)
+    return dispatcher.get_overload(signature)

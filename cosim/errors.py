@@ -48,6 +48,12 @@ class FmuError(RobocosimError, RuntimeError):
         self.fmu, self.function, self.time = fmu, function, time
 
 
+class FmuOpenError(FmuError):
+    """The FMU could not be read, instantiated or initialised: bad input, before any run."""
+
+    exit_code = 2
+
+
 class BuildError(RobocosimError, RuntimeError):
     """The bundled FMUs could not be compiled (missing compiler, compiler error)."""
 

@@ -15,7 +15,7 @@ import traceback
 from cosim.errors import RobocosimError
 
 #: Subcommand modules, in the order ``robocosim --help`` lists them.
-SUBCOMMANDS = ("build_fmus",)
+SUBCOMMANDS = ("run", "paper", "scenarios", "scenario_show", "inspect_fmu", "build_fmus")
 
 
 def build_parser() -> argparse.ArgumentParser:

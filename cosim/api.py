@@ -1,0 +1,43 @@
+"""The Python API: the same engine as the CLI, for notebooks and scripts.
+
+>>> import cosim.api as rc
+>>> sc = rc.load_scenario("controller1", {"law.K": 50.0})
+>>> result = rc.run(sc, "runs/k50")
+>>> result.metrics["max_err_m"], result.status
+>>> df = result.timeseries()          # pandas DataFrame, one row per step
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping
+
+from cosim import master, scenario as scenarios
+from cosim.master import RunResult
+from cosim.scenario import Scenario
+
+#: The paper's Sec. V runs, in the order the summary lists them.
+PAPER_SCENARIOS = ("controller1", "controller2", "transpose_jacobian", "estimated_inertia",
+                   "velocity_controller1", "velocity_controller2")
+
+
+def load_scenario(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None
+                  ) -> Scenario:
+    """A bundled scenario by name or a TOML file, with dotted-key overrides, checked."""
+    return scenarios.load(name_or_path, overrides)
+
+
+def default_out(scenario: Scenario) -> Path:
+    return Path("runs") / scenario.name
+
+
+def run(scenario: Scenario, out: str | Path | None = None, *, progress: bool = False
+        ) -> RunResult:
+    """Run ``scenario`` into the folder ``out`` (default ``runs/<name>``)."""
+    return master.run(scenario, out or default_out(scenario), progress=progress)
+
+
+def run_paper(out: str | Path = "runs/paper", *, progress: bool = False) -> list[RunResult]:
+    """Every scenario of the paper's Sec. V into ``out/<name>``."""
+    out = Path(out)
+    return [run(load_scenario(name), out / name, progress=progress) for name in PAPER_SCENARIOS]

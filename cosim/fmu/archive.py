@@ -1,0 +1,171 @@
+"""Opening an FMU archive safely: reading its description without loading its binary,
+hashing it, and extracting it into a private temporary folder.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import stat
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path, PurePosixPath
+
+from fmpy import read_model_description
+
+from cosim.errors import FmuOpenError as FmuError
+
+
+@dataclass(frozen=True)
+class VariableInfo:
+    """One model variable as the port-map checks need it."""
+
+    name: str
+    value_reference: int
+    type: str          # "Real" (FMI 2.0) / "Float64" (FMI 3.0), "Integer", "Int32", ...
+    causality: str
+    variability: str
+    unit: str | None
+    start: object
+    description: str | None
+
+
+@dataclass(frozen=True)
+class FmuInfo:
+    """What an FMU says about itself, read from modelDescription.xml only."""
+
+    path: Path
+    sha256: str
+    fmi_version: str
+    model_name: str
+    guid: str
+    description: str | None
+    generation_tool: str | None
+    co_simulation: str | None        # model identifier of the CS interface, if any
+    model_exchange: str | None       # model identifier of the ME interface, if any
+    can_get_set_state: bool
+    default_step: float | None
+    variables: dict[str, VariableInfo] = field(repr=False)
+
+    @property
+    def name(self) -> str:
+        return self.path.name
+
+    @property
+    def interfaces(self) -> list[str]:
+        return [k for k, v in (("CoSimulation", self.co_simulation),
+                               ("ModelExchange", self.model_exchange)) if v]
+
+
+def sha256_of(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _open_zip(path: Path) -> zipfile.ZipFile:
+    if not path.is_file():
+        raise FmuError(f"no such file (expected an .fmu archive)", fmu=str(path))
+    try:
+        archive = zipfile.ZipFile(path)
+        bad = archive.testzip()
+    except (zipfile.BadZipFile, OSError, EOFError) as exc:
+        raise FmuError(f"not a readable zip archive ({exc}); expected an FMU (a zip with "
+                       f"modelDescription.xml)", fmu=path.name) from None
+    if bad is not None:
+        raise FmuError(f"archive member {bad!r} is corrupt (CRC mismatch)", fmu=path.name)
+    return archive
+
+
+def _unsafe_member(info: zipfile.ZipInfo) -> str | None:
+    """Why extracting ``info`` could write outside the target folder, or None."""
+    name = info.filename.replace("\\", "/")
+    pure = PurePosixPath(name)
+    if pure.is_absolute() or (len(name) > 1 and name[1] == ":"):
+        return "is an absolute path"
+    if ".." in pure.parts:
+        return "climbs out of the archive with '..'"
+    mode = info.external_attr >> 16
+    if stat.S_ISLNK(mode):
+        return "is a symbolic link"
+    return None
+
+
+def read_info(path: str | os.PathLike) -> FmuInfo:
+    """Read an FMU's description (the XML only: its binary is not loaded).
+
+    Raises
+    ------
+    FmuError
+        The file is missing, not a zip, has an unsafe or corrupt member, or its
+        modelDescription.xml is missing or invalid.
+    """
+    path = Path(path).resolve()
+    with _open_zip(path) as archive:
+        names = archive.namelist()
+        for member in archive.infolist():
+            why = _unsafe_member(member)
+            if why:
+                raise FmuError(f"archive member {member.filename!r} {why}; refusing to open it",
+                               fmu=path.name)
+    if "modelDescription.xml" not in names:
+        raise FmuError("no modelDescription.xml at the root of the archive", fmu=path.name)
+    try:
+        md = read_model_description(str(path), validate=False)
+    except Exception as exc:  # fmpy raises plain exceptions for malformed XML
+        raise FmuError(f"modelDescription.xml is invalid: {exc}", fmu=path.name) from None
+    return _info_from(path, md)
+
+
+def _info_from(path: Path, md) -> FmuInfo:
+    variables = {
+        v.name: VariableInfo(v.name, v.valueReference, v.type, v.causality, v.variability,
+                             v.unit or (v.declaredType.unit if v.declaredType else None),
+                             v.start, v.description)
+        for v in md.modelVariables
+    }
+    cs, me = md.coSimulation, md.modelExchange
+    default = md.defaultExperiment
+    return FmuInfo(
+        path=path,
+        sha256=sha256_of(path),
+        fmi_version=md.fmiVersion,
+        model_name=md.modelName,
+        guid=md.guid,
+        description=md.description,
+        generation_tool=md.generationTool,
+        co_simulation=cs.modelIdentifier if cs else None,
+        model_exchange=me.modelIdentifier if me else None,
+        can_get_set_state=bool(cs and cs.canGetAndSetFMUstate),
+        default_step=float(default.stepSize) if default and default.stepSize else None,
+        variables=variables,
+    )
+
+
+def extract(info: FmuInfo) -> Path:
+    """Extract the FMU into a new private temporary folder (mode 0700) and return it.
+
+    Every member was checked by :func:`read_info`; they are checked again here, since the
+    file may have changed in between. The caller removes the folder (:func:`remove`).
+    """
+    target = Path(tempfile.mkdtemp(prefix=f"robocosim-{info.path.stem}-"))
+    try:
+        with _open_zip(info.path) as archive:
+            for member in archive.infolist():
+                why = _unsafe_member(member)
+                if why:
+                    raise FmuError(f"archive member {member.filename!r} {why}; refusing to "
+                                   f"extract it", fmu=info.name)
+                archive.extract(member, target)
+    except BaseException:
+        remove(target)
+        raise
+    return target
+
+
+def remove(folder: Path) -> None:
+    shutil.rmtree(folder, ignore_errors=True)

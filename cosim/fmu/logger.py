@@ -1,0 +1,83 @@
+"""Capturing what an FMU logs, with callbacks that outlive every call that may use them."""
+
+from __future__ import annotations
+
+from collections import deque
+from ctypes import byref
+from typing import IO
+
+import fmpy
+from fmpy import fmi2
+from fmpy.logging import addLoggerProxy
+
+STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+
+#: Callback objects handed to FMU instances that are still alive, by id of their owner.
+#: ctypes frees a callback when its Python object dies; an FMU that calls it afterwards
+#: crashes the host far from the cause. Owners remove theirs only after fmiXFreeInstance.
+_ALIVE: dict[int, object] = {}
+
+
+def _label(status: int) -> str:
+    return STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
+
+
+class MessageLog:
+    """The most recent messages of one FMU instance, optionally copied to a file."""
+
+    def __init__(self, keep: int = 200, sink: IO[str] | None = None):
+        self.messages: deque[str] = deque(maxlen=keep)
+        self.sink = sink
+
+    def add(self, status: int, category: bytes | None, message: bytes | None) -> None:
+        try:
+            text = (message or b"").decode("utf-8", "replace").strip()
+            cat = (category or b"").decode("utf-8", "replace")
+            line = f"[{_label(status)}] {cat + ': ' if cat else ''}{text}"
+            self.messages.append(line)
+            if self.sink is not None:
+                self.sink.write(line + "\n")
+        except Exception:  # a logger must never raise into the FMU
+            pass
+
+    def last_problem(self) -> str | None:
+        """The latest message logged with a status worse than OK, if any."""
+        for line in reversed(self.messages):
+            if not line.startswith("[OK]"):
+                return line
+        return None
+
+
+def fmi2_callbacks(owner: object, log: MessageLog) -> fmi2.fmi2CallbackFunctions:
+    """An fmi2CallbackFunctions whose logger writes to ``log`` (variadic args formatted)."""
+
+    def logger(env, instance_name, status, category, message):
+        log.add(status, category, message)
+
+    callbacks = fmi2.fmi2CallbackFunctions()
+    callbacks.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
+    callbacks.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmpy.free)
+    addLoggerProxy(byref(callbacks))
+    _ALIVE[id(owner)] = callbacks
+    return callbacks
+
+
+def fmi3_log_message(owner: object, log: MessageLog):
+    """A Python callable for fmpy's FMI 3.0 ``logMessage`` that writes to ``log``."""
+
+    def log_message(env, status, category, message):
+        log.add(status, category, message)
+
+    _ALIVE[id(owner)] = log_message
+    return log_message
+
+
+def keep_alive(owner: object, *objects) -> None:
+    """Also keep ``objects`` (e.g. fmpy's own ctypes wrappers) alive with ``owner``."""
+    _ALIVE[id(owner)] = (_ALIVE.get(id(owner)), objects)
+
+
+def release(owner: object) -> None:
+    """Drop ``owner``'s callbacks: call only after its FMU instance was freed."""
+    _ALIVE.pop(id(owner), None)

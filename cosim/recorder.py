@@ -1,0 +1,49 @@
+"""Streaming the time series of a run to disk while it runs.
+
+Rows accumulate in one preallocated float64 block; each full block (or, during long runs,
+whatever accumulated in the last ``flush_seconds``) becomes one Parquet file
+``timeseries/part-NNNNNN.parquet``, written under a hidden name and renamed into place, so
+that a run killed at any moment leaves only complete files. The folder reads back in one
+line: ``pandas.read_parquet(run / "timeseries")``. Memory stays flat however long the run.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+INTEGER_COLUMNS = {"step", "status", "projected"}
+
+
+class Recorder:
+    """Writes blocks of rows with the given columns (name -> unit) into ``folder``."""
+
+    def __init__(self, folder: Path, columns: dict[str, str], rows: int = 8192):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.columns = list(columns)
+        self.block = np.zeros((rows, len(columns)))
+        fields = [pa.field(name, pa.int64() if name in INTEGER_COLUMNS else pa.float64(),
+                           metadata={"unit": unit}) for name, unit in columns.items()]
+        self.schema = pa.schema(fields)
+        self.parts = 0
+        self.rows_written = 0
+
+    def flush(self, rows: int) -> None:
+        """Write the first ``rows`` rows of the block as the next part file."""
+        if rows <= 0:
+            return
+        data = self.block[:rows]
+        arrays = [pa.array(data[:, i].astype(np.int64) if f.type == pa.int64() else data[:, i])
+                  for i, f in enumerate(self.schema)]
+        table = pa.Table.from_arrays(arrays, schema=self.schema)
+        final = self.folder / f"part-{self.parts:06d}.parquet"
+        hidden = self.folder / f".{final.name}.tmp"
+        pq.write_table(table, hidden, compression="zstd")
+        os.replace(hidden, final)
+        self.parts += 1
+        self.rows_written += rows

@@ -1,0 +1,45 @@
+"""Reading and writing TOML with errors that name the file."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+import tomli_w
+
+
+def load_toml(path: Path, error: type[Exception]) -> dict[str, Any]:
+    """Parse ``path``; raise ``error`` naming the file (and line) on any problem."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error(f"{path}: cannot read it ({exc})") from None
+    return loads_toml(text, str(path), error)
+
+
+def loads_toml(text: str, source: str, error: type[Exception]) -> dict[str, Any]:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{source}: not valid TOML: {exc}") from None
+
+
+def parse_value(text: str) -> Any:
+    """A command-line value: TOML syntax (``30``, ``[1, 2]``, ``true``, ``"x"``), else the
+    bare string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def dumps_toml(data: dict[str, Any]) -> str:
+    return tomli_w.dumps(data)
