@@ -191,8 +191,16 @@ def _write_zip(target: Path, xml: bytes, files: dict[str, Path]) -> None:
             os.unlink(name)
 
 
+#: Environment variable naming another build directory for the bundled FMUs (the tests use
+#: it to build into a temporary folder).
+BUILD_DIR_VARIABLE = "ROBOCOSIM_FMU_BUILD_DIR"
+
+
 def default_build_dir() -> Path:
-    """``fmus/build`` in this package if writable, else ``~/.cache/robocosim/fmus``."""
+    """``$ROBOCOSIM_FMU_BUILD_DIR`` if set, else ``fmus/build`` in this package if writable,
+    else ``~/.cache/robocosim/fmus``."""
+    if os.environ.get(BUILD_DIR_VARIABLE):
+        return Path(os.environ[BUILD_DIR_VARIABLE])
     local = PACKAGE_DIR / "build"
     if os.access(local if local.exists() else PACKAGE_DIR, os.W_OK):
         return local
