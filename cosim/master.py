@@ -32,6 +32,9 @@ from cosim.scenario import Scenario
 
 BLOCK_ROWS = 8192
 FLUSH_SECONDS = 0.5
+#: metrics.json while a run goes; a run that was killed keeps it.
+INCOMPLETE = {"status": "incomplete",
+              "message": "the run did not finish: it is still running or was killed"}
 
 
 def columns(scenario: Scenario) -> dict[str, str]:
@@ -165,25 +168,29 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
     """Run ``scenario`` and write its run folder ``out``; return its metrics.
 
     Raises only for bad input found before the run starts (ScenarioError, PortMapError,
-    FmuError while opening); anything that goes wrong once it runs is a status.
+    FmuOpenError); nothing is written then. Anything that goes wrong once the run has
+    started is a status in metrics.json, with the data up to it kept.
     """
     setup = plant_setup.prepare(scenario)
-    folder = runfolder.prepare(Path(out))
     cols = columns(scenario)
-    (folder / "scenario.toml").write_text(scenario.to_toml(), encoding="utf-8")
-    runfolder.write_json(folder / runfolder.MARKER, manifest(scenario, setup, cols))
     wall0 = time.perf_counter()
-    with open(folder / "fmu.log", "w", encoding="utf-8") as log_file:
-        log = fmu_access.MessageLog(sink=log_file)
-        plant = fmu_access.open_plant(setup.info, setup.inputs, setup.outputs, setup.parameters,
-                                      start_time=scenario.start_time, log=log)
-        try:
-            plant.read()
-            ys, yo = setup.ports.output_scaling()
-            plant_setup.check_initial_state(scenario, setup, ys * plant.y + yo)
+    log = fmu_access.MessageLog()
+    plant = fmu_access.open_plant(setup.info, setup.inputs, setup.outputs, setup.parameters,
+                                  start_time=scenario.start_time, log=log)
+    try:
+        plant.read()
+        ys, yo = setup.ports.output_scaling()
+        plant_setup.check_initial_state(scenario, setup, ys * plant.y + yo)
+        folder = runfolder.prepare(Path(out))
+        (folder / "scenario.toml").write_text(scenario.to_toml(), encoding="utf-8")
+        runfolder.write_json(folder / runfolder.MARKER, manifest(scenario, setup, cols))
+        runfolder.write_json(folder / "metrics.json", INCOMPLETE)
+        with open(folder / "fmu.log", "w", encoding="utf-8") as log_file:
+            log.attach(log_file)
             metrics = _simulate(scenario, setup, plant, folder, cols, progress)
-        finally:
-            plant.close()
+            log.sink = None
+    finally:
+        plant.close()
     metrics["wall_s"] = time.perf_counter() - wall0
     runfolder.write_json(folder / "metrics.json", metrics)
     return RunResult(folder, metrics)

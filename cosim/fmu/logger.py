@@ -40,6 +40,12 @@ class MessageLog:
         except Exception:  # a logger must never raise into the FMU
             pass
 
+    def attach(self, sink: IO[str]) -> None:
+        """From now on copy messages to ``sink``, starting with those already kept."""
+        for line in self.messages:
+            sink.write(line + "\n")
+        self.sink = sink
+
     def last_problem(self) -> str | None:
         """The latest message logged with a status worse than OK, if any."""
         for line in reversed(self.messages):
