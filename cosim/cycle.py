@@ -3,7 +3,7 @@
 The master's loop is, per step k (DESIGN.md):
 
     plant.read()                                   y_k (FMU units)
-    status = cycle(params, io, theta, ..., row)    law step on y_k, r_k; record row k
+    status = cycle(params, conv, theta, ..., row)  law step on y_k, r_k; record row k
     plant.write(); plant.step(t_k, h)              u_k held over [t_k, t_k + h]
 
 :func:`cycle` converts y_k to SI with the port map's scale and offset, runs the law,
@@ -38,7 +38,9 @@ class Layout(NamedTuple):
     status: int
 
 
+@jit
 def layout(n: int, n_theta: int) -> Layout:
+    """Offsets for an n-joint robot and n_theta estimates (also callable from Python)."""
     y = 2
     r = y + 4 * n
     u = r + 3 * n
@@ -47,35 +49,37 @@ def layout(n: int, n_theta: int) -> Layout:
     return Layout(y, r, u, theta, diag, diag + 3 * n + 2)
 
 
-class CycleIO(NamedTuple):
-    """Unit conversions, divergence limits and the record layout, fixed for a run."""
-
-    y_scale: np.ndarray
-    y_offset: np.ndarray
-    u_scale: np.ndarray
-    u_offset: np.ndarray
-    max_task_error: float
-    max_joint_speed: float
-    cols: Layout
+def conversions(y_scale, y_offset, u_scale, u_offset, max_task_error: float,
+                max_joint_speed: float) -> np.ndarray:
+    """The fixed per-run constants of :func:`cycle` in one array (one argument to unbox):
+    [y_scale (4n), y_offset (4n), u_scale (n), u_offset (n), max |dx| (m), max |qd| (rad/s)]."""
+    return np.concatenate([y_scale, y_offset, u_scale, u_offset,
+                           [max_task_error, max_joint_speed]]).astype(float)
 
 
 @jit
-def cycle(params, io, theta, theta_next, y_raw, u_raw, rec, row, h):
-    """Run the law on row ``row`` of ``rec`` (t and r already filled); return the status."""
-    c = io.cols
-    n = io.u_scale.shape[0]
+def cycle(params, conv, theta, theta_next, y_raw, u_raw, rec, row, h):
+    """Run the law on row ``row`` of ``rec`` (t and r already filled); return the status.
+
+    ``conv`` comes from :func:`conversions`; ``y_raw``/``u_raw`` are the plant's buffers in
+    FMU units; ``theta`` holds theta_k on entry and theta_{k+1} on a successful return.
+    """
+    n = u_raw.shape[0]
     p = theta.shape[0]
+    c = layout(n, p)
+    y_scale, y_offset = conv[:4 * n], conv[4 * n:8 * n]
+    u_scale, u_offset = conv[8 * n:9 * n], conv[9 * n:10 * n]
+    max_err, max_speed = conv[10 * n], conv[10 * n + 1]
     out = rec[row]
     y = out[c.y:c.r]
+    status = 0
     for i in range(4 * n):
-        y[i] = y_raw[i] * io.y_scale[i] + io.y_offset[i]
+        y[i] = y_raw[i] * y_scale[i] + y_offset[i]
+        if not np.isfinite(y[i]):
+            status = NONFINITE_OUTPUT
     out[c.theta:c.theta + p] = theta
     u = out[c.u:c.u + n]
     diag = out[c.diag:c.diag + 3 * n + 2]
-    status = 0
-    for i in range(4 * n):
-        if not np.isfinite(y[i]):
-            status = 4
     if status == 0:
         status = law_step(params, theta, y, out[c.r:c.u], h, u, theta_next, diag)
     else:
@@ -85,13 +89,13 @@ def cycle(params, io, theta, theta_next, y_raw, u_raw, rec, row, h):
         err = 0.0
         for i in range(n):
             err += diag[i] * diag[i]
-            if abs(y[n + i]) > io.max_joint_speed:
-                status = 3
-        if np.sqrt(err) > io.max_task_error:
-            status = 3
+            if abs(y[n + i]) > max_speed:
+                status = EXPLODED
+        if np.sqrt(err) > max_err:
+            status = EXPLODED
     out[c.status] = status
     if status == 0:
         for i in range(n):
-            u_raw[i] = (u[i] - io.u_offset[i]) / io.u_scale[i]
+            u_raw[i] = (u[i] - u_offset[i]) / u_scale[i]
         theta[:] = theta_next
     return status

@@ -108,11 +108,11 @@ class _Loop:
         inp = ports.input_for(scenario.law.command)
         lim = scenario.data["limits"]
         self.cols = cyc.layout(n, scenario.theta0.size)
-        self.io = cyc.CycleIO(ys, yo, inp.scale, inp.offset, lim["max_task_error_m"],
-                              lim["max_joint_speed_rad_s"], self.cols)
+        self.conv = cyc.conversions(ys, yo, inp.scale, inp.offset, lim["max_task_error_m"],
+                                    lim["max_joint_speed_rad_s"])
         self.theta = scenario.theta0.astype(float).copy()
         self.theta_next = np.empty_like(self.theta)
-        self.step_fn = compiled_for(cyc.cycle, scenario.params, self.io, self.theta.copy(),
+        self.step_fn = compiled_for(cyc.cycle, scenario.params, self.conv, self.theta.copy(),
                                     self.theta_next.copy(), plant.y.copy(), plant.u.copy(),
                                     recorder.block.copy(), 0, scenario.step)
         self.k = 0                       # rows recorded so far
@@ -132,7 +132,7 @@ class _Loop:
         rows = min(self.rec.block.shape[0], last_row + 1 - self.k)
         self._prefill(rows)
         plant, step_fn, h, t0 = self.plant, self.step_fn, self.sc.step, self.sc.start_time
-        args = (self.sc.params, self.io, self.theta, self.theta_next, plant.y, plant.u,
+        args = (self.sc.params, self.conv, self.theta, self.theta_next, plant.y, plant.u,
                 self.rec.block)
         deadline = time.monotonic() + FLUSH_SECONDS
         done, row = 0, 0
