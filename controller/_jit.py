@@ -3,9 +3,10 @@
 The control laws and robot models are small numba kernels: a law step costs about a
 microsecond compiled, against tens of microseconds in numpy on 2x2 matrices. Numba's own
 cache invalidates an entry only when the source file of *that* function changes, but a law
-inlines the robot model it drives. The cache therefore lives in a folder named after a digest
-of every source file of this package, so that editing any kernel recompiles everything that
-depends on it. Set ``NUMBA_CACHE_DIR`` to choose another place.
+inlines the robot model it drives, and the master's cycle inlines the law. The cache
+therefore lives in a folder named after a digest of every kernel source (this file,
+``robots/`` and ``laws/``), so that editing any kernel recompiles everything that depends
+on it. Set ``NUMBA_CACHE_DIR`` to choose another place.
 """
 
 from __future__ import annotations
@@ -18,10 +19,14 @@ from pathlib import Path
 import numba
 
 
+KERNEL_SOURCES = ("_jit.py", "robots/*.py", "laws/*.py")
+
+
 def _source_digest() -> str:
     root = Path(__file__).resolve().parent
     digest = hashlib.sha256(numba.__version__.encode())
-    for path in sorted(root.rglob("*.py")):
+    paths = sorted({p for pattern in KERNEL_SOURCES for p in root.glob(pattern)})
+    for path in paths:
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]

@@ -82,7 +82,8 @@ def manifest(scenario: Scenario, setup: plant_setup.PlantSetup, cols: dict) -> d
         "fmu": {"path": str(info.path), "name": info.name, "sha256": info.sha256,
                 "guid": info.guid, "fmi_version": info.fmi_version,
                 "model_name": info.model_name, "description": info.description,
-                "generation_tool": info.generation_tool, "interface": "CoSimulation",
+                "generation_tool": info.generation_tool, "interface": setup.interface,
+                "isolated": setup.isolate,
                 "port_map": setup.ports.source, "parameters": setup.parameters},
         "law": {"name": scenario.law.name, "title": scenario.law.title,
                 "equations": scenario.law.equations, "command": scenario.law.command},
@@ -131,28 +132,31 @@ class _Loop:
         """Run one block; return False once the run is over (end, divergence or error)."""
         rows = min(self.rec.block.shape[0], last_row + 1 - self.k)
         self._prefill(rows)
-        plant, step_fn, h, t0 = self.plant, self.step_fn, self.sc.step, self.sc.start_time
-        args = (self.sc.params, self.conv, self.theta, self.theta_next, plant.y, plant.u,
-                self.rec.block)
-        deadline = time.monotonic() + FLUSH_SECONDS
-        done, row = 0, 0
+        plant, h, t0, k0 = self.plant, self.sc.step, self.sc.start_time, self.k
+        read, write, advance = plant.read, plant.write, plant.step
+        params, conv, theta, nxt, y, u, block = (self.sc.params, self.conv, self.theta,
+                                                 self.theta_next, plant.y, plant.u,
+                                                 self.rec.block)
+        step_fn, monotonic = self.step_fn, time.monotonic
+        deadline = monotonic() + FLUSH_SECONDS
+        done = stepped = 0
         try:
             for row in range(rows):
-                k = self.k + row
-                plant.read()
-                status = step_fn(*args, row, h)
+                read()
+                status = step_fn(params, conv, theta, nxt, y, u, block, row, h)
                 done = row + 1
                 if status:
-                    self.verdict = (int(status), t0 + k * h)
+                    self.verdict = (int(status), t0 + (k0 + row) * h)
                     break
-                if k == last_row:
+                if k0 + row == last_row:
                     break
-                plant.write()
-                plant.step(t0 + k * h, h)
-                self.steps += 1
-                if (row & 255) == 255 and time.monotonic() > deadline:
+                write()
+                advance(t0 + (k0 + row) * h, h)
+                stepped += 1
+                if (row & 255) == 255 and monotonic() > deadline:
                     break
         finally:
+            self.steps += stepped
             self._commit(done, on_rows)
         return self.verdict[0] == 0 and self.k <= last_row
 
@@ -176,7 +180,8 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
     wall0 = time.perf_counter()
     log = fmu_access.MessageLog()
     plant = fmu_access.open_plant(setup.info, setup.inputs, setup.outputs, setup.parameters,
-                                  start_time=scenario.start_time, log=log)
+                                  start_time=scenario.start_time, log=log,
+                                  interface=setup.interface, isolate=setup.isolate)
     try:
         plant.read()
         ys, yo = setup.ports.output_scaling()

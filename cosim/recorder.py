@@ -33,17 +33,25 @@ class Recorder:
         self.parts = 0
         self.rows_written = 0
 
+    @staticmethod
+    def _column(values: np.ndarray, kind) -> pa.Array:
+        """An Arrow array over a contiguous copy of ``values`` (``pa.array`` would import
+        pandas, a hundred megabytes for nothing)."""
+        dtype = np.int64 if kind == pa.int64() else np.float64
+        data = np.ascontiguousarray(values, dtype=dtype)
+        return pa.Array.from_buffers(kind, len(data), [None, pa.py_buffer(data)])
+
     def flush(self, rows: int) -> None:
         """Write the first ``rows`` rows of the block as the next part file."""
         if rows <= 0:
             return
         data = self.block[:rows]
-        arrays = [pa.array(data[:, i].astype(np.int64) if f.type == pa.int64() else data[:, i])
-                  for i, f in enumerate(self.schema)]
+        arrays = [self._column(data[:, i], f.type) for i, f in enumerate(self.schema)]
         table = pa.Table.from_arrays(arrays, schema=self.schema)
         final = self.folder / f"part-{self.parts:06d}.parquet"
         hidden = self.folder / f".{final.name}.tmp"
-        pq.write_table(table, hidden, compression="zstd")
+        # dictionary encoding of float signals costs 4x the time and saves nothing
+        pq.write_table(table, hidden, compression="snappy", use_dictionary=False)
         os.replace(hidden, final)
         self.parts += 1
         self.rows_written += rows
