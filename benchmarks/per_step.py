@@ -114,16 +114,16 @@ def law_steps(number: int, repeat: int) -> dict[str, dict[str, float]]:
 
 def closed_loop(number_steps: int, repeat: int) -> float:
     """Marginal cost of one recorded closed-loop step of the paper's Controller I run:
-    (wall(long run) - wall(short run)) / (extra steps), so that set-up, compilation and
-    folder writing cancel out."""
-    from cosim import api
+    (wall(long run) - wall(short run)) / (extra steps) of the master (no HTML report), so
+    that set-up, compilation and folder writing cancel out."""
+    from cosim import api, master
 
     def wall(duration: float) -> float:
         sc = api.load_scenario("controller1", {"duration": duration,
                                                "error_window": [0.0, duration]})
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
-            api.run(sc, Path(tmp) / "run")
+            master.run(sc, Path(tmp) / "run", progress=False)
             return time.perf_counter() - t0
 
     wall(1.0)  # warm: load the compiled kernels

@@ -17,7 +17,7 @@ from cosim import api
 duration = float(sys.argv[1])
 sc = api.load_scenario("controller1", {"duration": duration, "error_window": [0.0, duration]})
 t0 = time.perf_counter()
-result = api.run(sc, sys.argv[2])
+result = api.run(sc, sys.argv[2])   # as `robocosim run`: the HTML report included
 wall = time.perf_counter() - t0
 print(json.dumps({"status": result.status, "steps": result.metrics["steps"], "wall_s": wall,
                   "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
