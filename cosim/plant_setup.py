@@ -23,6 +23,8 @@ class PlantSetup:
     outputs: tuple[str, ...]
     parameters: dict[str, object]
     true_parameters: dict | None   # {"a_d": [...], "a_k": [...]} when the FMU tells them
+    interface: str = "CoSimulation"   # the one used: CoSimulation or ModelExchange
+    isolate: bool = False             # the FMU runs in a worker process
 
 
 def fmu_file(scenario: Scenario) -> Path:
@@ -42,6 +44,16 @@ def _start_value(info, name: str, overrides: dict):
         return overrides[name]
     var = info.variables.get(name)
     return None if var is None else var.start
+
+
+def check_binary(info, interface: str) -> None:
+    """The archive must hold a binary of ``interface`` for this platform (not loaded here)."""
+    expected = info.binary(interface)
+    if expected not in info.members:
+        present = sorted(m for m in info.members if m.startswith("binaries/") and
+                         not m.endswith("/"))
+        raise FmuOpenError(f"has no binary for this platform: expected {expected!r}, the "
+                           f"archive has {present or 'no binaries'}", fmu=info.name)
 
 
 def check_solver_step(scenario: Scenario, info, parameters: dict) -> None:
@@ -72,6 +84,11 @@ def true_parameters(scenario: Scenario, info, parameters: dict) -> dict | None:
 def prepare(scenario: Scenario) -> PlantSetup:
     """Locate, read and check the plant of ``scenario`` (the binary is not loaded yet)."""
     info = fmu_access.read_info(fmu_file(scenario))
+    try:
+        interface = fmu_access.choose_interface(info, scenario.plant.get("interface", "auto"))
+    except FmuOpenError as exc:
+        raise ScenarioError(f"{scenario.source}: plant.interface: {exc}") from None
+    check_binary(info, interface)
     ports = portmaps.load(scenario.ports_path())
     command = scenario.law.command
     portmaps.check_against(ports, info, command)
@@ -85,12 +102,17 @@ def prepare(scenario: Scenario) -> PlantSetup:
         var = info.variables.get(name)
         if var is None or var.causality != "parameter":
             kind = "no such variable" if var is None else f"causality {var.causality!r}"
-            raise ScenarioError(f"{scenario.source}: plant.parameters.{name}: {info.name} has "
-                                f"{kind}; expected a parameter")
-    check_solver_step(scenario, info, parameters)
+            if name in scenario.plant["parameters"]:
+                raise ScenarioError(f"{scenario.source}: plant.parameters.{name}: {info.name} "
+                                    f"has {kind}; expected a parameter")
+            raise PortMapError(f"{ports.source}: [parameters] or [modes.{command}] sets "
+                               f"{name!r}, but {info.name} has {kind}; expected a parameter")
+    if interface == "CoSimulation":
+        check_solver_step(scenario, info, parameters)
     return PlantSetup(info, ports, ports.input_for(command).variables,
                       tuple(ports.output_variables()), parameters,
-                      true_parameters(scenario, info, parameters))
+                      true_parameters(scenario, info, parameters), interface,
+                      bool(scenario.plant.get("isolate", False)))
 
 
 def check_initial_state(scenario: Scenario, setup: PlantSetup, y_si: np.ndarray) -> None:

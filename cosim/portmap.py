@@ -172,35 +172,98 @@ def load(path: str | Path | None = None) -> PortMap:
     return parse(load_toml(path, PortMapError), str(path))
 
 
-def check_against(portmap: PortMap, info, command: str) -> None:
-    """Check that ``info`` (an FmuInfo) has every mapped variable with the right role.
+#: Each signal's SI unit as exponents of the SI base units (FMI BaseUnit), radians aside.
+SI_DIMENSIONS = {"tau": {"kg": 1, "m": 2, "s": -2}, "qd_cmd": {"s": -1}, "q": {},
+                 "qd": {"s": -1}, "x": {"m": 1}, "xd": {"m": 1, "s": -1}}
+#: Allowed (causalities, variabilities) of what a port map names.
+ROLES = {"input": (("input",), ("continuous", "discrete")),
+         "output": (("output", "local"), ("continuous", "discrete")),
+         "start": (("parameter",), ("fixed", "tunable"))}
+HINT = ("write a port map for this FMU (the bundled plant's, cosim/portmaps/planar2r.toml, is "
+        "the documented example) and pass it with --ports or plant.ports")
 
-    Inputs must be causality ``input``, outputs ``output`` (or ``local``), start parameters
-    ``parameter``; all Real/Float64; a declared ``unit`` must match the FMU's.
+
+def groups(portmap: PortMap) -> list[tuple[str, str, tuple[str, ...]]]:
+    """(where, role, variables) of everything the map names: signals, then start values."""
+    out = [(f"signals.{name}", "input", portmap.signals[name].variables)
+           for name in INPUTS if name in portmap.signals]
+    out += [(f"signals.{name}", "output", portmap.signals[name].variables) for name in OUTPUTS]
+    out += [(f"start.{key}", "start", names) for key, names in portmap.start.items()]
+    return out
+
+
+def variable_problems(portmap: PortMap, info, where: str, role: str,
+                      names: tuple[str, ...]) -> list[str]:
+    """What is wrong with the FMU variables of one group (empty: nothing)."""
+    causalities, variabilities = ROLES[role]
+    problems = []
+    for name in names:
+        var = info.variables.get(name)
+        if var is None:
+            problems.append(f"{portmap.source}: {where} maps {name!r}, but {info.name} has no "
+                            f"such variable")
+        elif var.causality not in causalities:
+            problems.append(f"{portmap.source}: {where} maps {name!r}, which has causality "
+                            f"{var.causality!r} in {info.name}; expected "
+                            f"{' or '.join(causalities)}")
+        elif var.type not in ("Real", "Float64"):
+            problems.append(f"{portmap.source}: {where} maps {name!r} of type {var.type}; "
+                            f"expected Real (FMI 2.0) or Float64 (FMI 3.0)")
+        elif var.variability not in variabilities:
+            problems.append(f"{portmap.source}: {where} maps {name!r}, which has variability "
+                            f"{var.variability!r} in {info.name}; expected "
+                            f"{' or '.join(variabilities)}")
+    return problems
+
+
+def unit_problems(portmap: PortMap, info, signal: str) -> list[str]:
+    """Where the units the FMU declares disagree with the map's ``unit`` and ``scale``.
+
+    The FMU's unit definition (SI = factor * value + offset) must have the dimension of the
+    signal and ``factor`` equal to the map's scale; a datum offset is the map's business.
     """
-    roles = [(name, ("input",)) for name in INPUTS if name in portmap.signals]
-    roles += [(name, ("output", "local")) for name in OUTPUTS]
-    for name, causalities in roles:
-        port = portmap.signals[name]
-        for var in port.variables:
-            _check_variable(portmap, info, f"signals.{name}", var, causalities, port.unit)
-    for key, names in portmap.start.items():
-        for var in names:
-            _check_variable(portmap, info, f"start.{key}", var, ("parameter",), None)
+    port, problems = portmap.signals[signal], []
+    for i, name in enumerate(port.variables):
+        var = info.variables.get(name)
+        if var is None:
+            continue
+        where = f"{portmap.source}: signals.{signal}"
+        if port.unit is not None and (var.unit or "") != port.unit:
+            problems.append(f"{where} expects {name!r} in {port.unit!r}, but {info.name} "
+                            f"declares {var.unit!r}")
+        unit = info.units.get(var.unit) if var.unit else None
+        if unit is None:
+            continue
+        dims = {k: v for k, v in unit.exponents.items() if k != "rad"}
+        if dims != SI_DIMENSIONS[signal]:
+            problems.append(f"{where}: {name!r} is in {unit.name!r}, which {info.name} defines "
+                            f"as {unit.exponents or 'dimensionless'}; {signal} needs "
+                            f"{SI_UNITS[signal]}")
+        elif not np.isclose(port.scale[i], unit.factor, rtol=1e-9, atol=0.0):
+            problems.append(f"{where}.scale: {port.scale[i]!r} for {name!r}, but {info.name} "
+                            f"defines {unit.name!r} as {unit.factor!r} {SI_UNITS[signal]}; "
+                            f"expected scale = {unit.factor!r}")
+    return problems
+
+
+def check_against(portmap: PortMap, info, command: str) -> None:
+    """Check that ``info`` (an FmuInfo) has every mapped variable, in the right role and unit.
+
+    Inputs must be causality ``input``, outputs ``output`` (or ``local``), start values
+    ``parameter``; all Real/Float64; units as :func:`unit_problems` checks them.
+
+    Raises
+    ------
+    PortMapError
+        The first problem found, naming the map, the key, the variable and what was expected.
+    """
+    for where, role, names in groups(portmap):
+        problems = variable_problems(portmap, info, where, role, names)
+        if problems:
+            missing = "has no such variable" in problems[0]
+            raise PortMapError(problems[0] + (f"; {HINT}" if missing else ""))
+    for name in portmap.signals:
+        problems = unit_problems(portmap, info, name)
+        if problems:
+            raise PortMapError(problems[0])
     portmap.input_for(command)
-
-
-def _check_variable(portmap, info, where, name, causalities, unit) -> None:
-    var = info.variables.get(name)
-    if var is None:
-        raise PortMapError(f"{portmap.source}: {where} maps {name!r}, but {info.name} has no "
-                           f"such variable")
-    if var.causality not in causalities:
-        raise PortMapError(f"{portmap.source}: {where} maps {name!r}, which has causality "
-                           f"{var.causality!r} in {info.name}; expected {' or '.join(causalities)}")
-    if var.type not in ("Real", "Float64"):
-        raise PortMapError(f"{portmap.source}: {where} maps {name!r} of type {var.type}; "
-                           f"expected Real (FMI 2.0) or Float64 (FMI 3.0)")
-    if unit is not None and (var.unit or "") != unit:
-        raise PortMapError(f"{portmap.source}: {where} expects {name!r} in {unit!r}, but "
-                           f"{info.name} declares {var.unit!r}")

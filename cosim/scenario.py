@@ -14,6 +14,9 @@ Keys (SI units; defaults in brackets)::
     fmu = "bundled"                   ["bundled"] or a path (relative to this file)
     fmi_version = "2.0"               ["2.0"] which bundled build ("2.0" or "3.0")
     ports = "bundled"                 ["bundled"] or a port-map path (relative to this file)
+    interface = "auto"                ["auto"] CoSimulation | ModelExchange | auto (CS if any)
+    isolate = false                   [false] run the FMU in a worker process (survives a
+                                      crash of its binary: the run ends as failed)
     [plant.parameters]                FMU parameter overrides (e.g. tool_mass = 1.5)
 
     [law]
@@ -53,7 +56,8 @@ from cosim.tomlio import dumps_toml, load_toml, loads_toml, parse_value
 BUNDLED_DIR = Path(__file__).resolve().parent / "scenarios"
 TOP_KEYS = {"name", "description", "robot", "duration", "step", "start_time", "error_window",
             "plant", "law", "trajectory", "initial", "limits"}
-PLANT_KEYS = {"fmu", "fmi_version", "ports", "parameters"}
+PLANT_KEYS = {"fmu", "fmi_version", "ports", "parameters", "interface", "isolate"}
+PLANT_INTERFACES = ("auto", "CoSimulation", "ModelExchange")
 INITIAL_KEYS = {"q", "qd", "ahat_d", "ahat_k"}
 LIMIT_DEFAULTS = {"max_task_error_m": 10.0, "max_joint_speed_rad_s": 1000.0}
 #: Keys holding file paths: relative to the scenario file in it, to the current folder when
@@ -289,6 +293,16 @@ def _plant(c: _Check, raw: Mapping) -> dict:
            "ports": c.string(plant, "ports", "plant.", default="bundled")}
     if out["fmi_version"] not in ("2.0", "3.0"):
         c.fail("plant.fmi_version", f"expected \"2.0\" or \"3.0\", got {out['fmi_version']!r}")
+    # interface and isolate stay out of the resolved table unless given (defaults: auto, false)
+    if "interface" in plant:
+        out["interface"] = c.string(plant, "interface", "plant.")
+        if out["interface"] not in PLANT_INTERFACES:
+            c.fail("plant.interface", f"expected one of {list(PLANT_INTERFACES)}, got "
+                                      f"{out['interface']!r}")
+    if "isolate" in plant:
+        out["isolate"] = plant["isolate"]
+        if not isinstance(out["isolate"], bool):
+            c.fail("plant.isolate", f"expected true or false, got {out['isolate']!r}")
     params = plant.get("parameters", {})
     if not isinstance(params, dict):
         c.fail("plant.parameters", f"expected a table of FMU parameter values, got {params!r}")

@@ -14,6 +14,13 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--set", dest="sets", metavar="KEY=VALUE", action="append", default=[],
                    help="override a scenario key, e.g. --set law.K=50 --set "
                         "initial.q='[0.3, 1.0]' (TOML values; repeatable)")
+    p.add_argument("--plant", metavar="FMU", help="plant FMU instead of the scenario's "
+                                                  "(plant.fmu)")
+    p.add_argument("--ports", metavar="MAP", help="port map of the plant FMU (plant.ports; "
+                                                  "see `robocosim check`)")
+    p.add_argument("--isolate", action="store_true",
+                   help="run the FMU in a worker process: a crash of its binary ends the run "
+                        "as failed, with the data up to it kept (plant.isolate)")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary line")
     p.set_defaults(func=run)
     return p
@@ -24,9 +31,27 @@ def run(args) -> int:
     from cosim.cli.summary import one_line
     from cosim.scenario import parse_assignments
 
-    scenario = api.load_scenario(args.scenario, parse_assignments(args.sets))
+    overrides = parse_assignments(args.sets)
+    overrides.update(plant_overrides(args, overrides))
+    scenario = api.load_scenario(args.scenario, overrides)
     result = api.run(scenario, args.out, progress=not args.quiet)
     if not args.quiet:
         print(one_line(result))
         print(f"run folder: {result.folder}")
     return 0 if result.status == "ok" else 1
+
+
+def plant_overrides(args, sets: dict) -> dict:
+    """The scenario keys that --plant, --ports and --isolate set; each at most once."""
+    from cosim.errors import ScenarioError
+
+    flags = (("--plant", "plant.fmu", args.plant), ("--ports", "plant.ports", args.ports),
+             ("--isolate", "plant.isolate", True if args.isolate else None))
+    out = {}
+    for flag, key, value in flags:
+        if value is None:
+            continue
+        if key in sets:
+            raise ScenarioError(f"{flag} and --set {key}=... both set {key}; give only one")
+        out[key] = value
+    return out

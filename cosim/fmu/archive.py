@@ -13,7 +13,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
-from fmpy import read_model_description
+from fmpy import platform, platform_tuple, read_model_description
 
 from cosim.errors import FmuOpenError as FmuError
 
@@ -33,6 +33,16 @@ class VariableInfo:
 
 
 @dataclass(frozen=True)
+class UnitInfo:
+    """A declared unit: SI value = ``factor`` * value + ``offset``, in SI base units."""
+
+    name: str
+    exponents: dict[str, int]      # kg, m, s, A, K, mol, cd, rad -> exponent (nonzero only)
+    factor: float = 1.0
+    offset: float = 0.0
+
+
+@dataclass(frozen=True)
 class FmuInfo:
     """What an FMU says about itself, read from modelDescription.xml only."""
 
@@ -48,6 +58,10 @@ class FmuInfo:
     can_get_set_state: bool
     default_step: float | None
     variables: dict[str, VariableInfo] = field(repr=False)
+    n_states: int = 0                    # continuous states (Model Exchange)
+    n_event_indicators: int = 0          # event indicators declared (FMI 2.0)
+    units: dict[str, UnitInfo] = field(default_factory=dict, repr=False)   # with a BaseUnit
+    members: tuple[str, ...] = field(default=(), repr=False)               # archive entries
 
     @property
     def name(self) -> str:
@@ -57,6 +71,17 @@ class FmuInfo:
     def interfaces(self) -> list[str]:
         return [k for k, v in (("CoSimulation", self.co_simulation),
                                ("ModelExchange", self.model_exchange)) if v]
+
+    def identifier(self, interface: str) -> str | None:
+        """The model identifier of ``interface`` ("CoSimulation" or "ModelExchange")."""
+        return self.co_simulation if interface == "CoSimulation" else self.model_exchange
+
+    def binary(self, interface: str) -> str:
+        """The archive path of this platform's shared library for ``interface``."""
+        folder = platform_tuple if self.fmi_version.startswith("3") else platform
+        suffix = (".dylib" if "darwin" in folder else
+                  ".dll" if folder.startswith("win") or "windows" in folder else ".so")
+        return f"binaries/{folder}/{self.identifier(interface)}{suffix}"
 
 
 def sha256_of(path: Path) -> str:
@@ -118,10 +143,24 @@ def read_info(path: str | os.PathLike) -> FmuInfo:
         md = read_model_description(str(path), validate=False)
     except Exception as exc:  # fmpy raises plain exceptions for malformed XML
         raise FmuError(f"modelDescription.xml is invalid: {exc}", fmu=path.name) from None
-    return _info_from(path, md)
+    return _info_from(path, md, tuple(names))
 
 
-def _info_from(path: Path, md) -> FmuInfo:
+_BASE = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
+
+
+def _units(md) -> dict[str, UnitInfo]:
+    out = {}
+    for unit in md.unitDefinitions or ():
+        base = unit.baseUnit
+        if unit.name and base is not None:
+            exponents = {k: int(getattr(base, k)) for k in _BASE if getattr(base, k)}
+            out[unit.name] = UnitInfo(unit.name, exponents, float(base.factor),
+                                      float(base.offset))
+    return out
+
+
+def _info_from(path: Path, md, members: tuple[str, ...] = ()) -> FmuInfo:
     variables = {
         v.name: VariableInfo(v.name, v.valueReference, v.type, v.causality, v.variability,
                              v.unit or (v.declaredType.unit if v.declaredType else None),
@@ -143,6 +182,10 @@ def _info_from(path: Path, md) -> FmuInfo:
         can_get_set_state=bool(cs and cs.canGetAndSetFMUstate),
         default_step=float(default.stepSize) if default and default.stepSize else None,
         variables=variables,
+        n_states=int(md.numberOfContinuousStates or 0),
+        n_event_indicators=int(md.numberOfEventIndicators or 0),
+        units=_units(md),
+        members=members,
     )
 
 

@@ -46,6 +46,23 @@ class MessageLog:
             sink.write(line + "\n")
         self.sink = sink
 
+    def add_line(self, line: str) -> None:
+        """Add a line formatted by another MessageLog (e.g. in a worker process)."""
+        self.messages.append(line)
+        if self.sink is not None:
+            self.sink.write(line + "\n")
+            self.sink.flush()
+
+    def recent_problems(self, limit: int = 3) -> str | None:
+        """The latest ``limit`` messages worse than OK, oldest first, joined; or None."""
+        found = []
+        for line in reversed(self.messages):
+            if not line.startswith("[OK]"):
+                found.append(line)
+                if len(found) == limit:
+                    break
+        return " | ".join(reversed(found)) or None
+
     def last_problem(self) -> str | None:
         """The latest message logged with a status worse than OK, if any."""
         for line in reversed(self.messages):
