@@ -21,6 +21,8 @@ from controller._jit import jit
 from controller.laws import law_step
 
 #: Record status codes: the law's (0 ok, 1 non-finite, 2 near-singular J_hat) and these.
+#: EXPLODED: |x - x_d|, some |qd_i| or some |u_i| beyond the scenario's [limits]; such a
+#: command is never sent to the plant.
 EXPLODED, NONFINITE_OUTPUT = 3, 4
 STATUS_NAMES = {0: "ok", 1: "non-finite command or estimate", 2: "near-singular J_hat",
                 EXPLODED: "state beyond the divergence limits",
@@ -50,11 +52,12 @@ def layout(n: int, n_theta: int) -> Layout:
 
 
 def conversions(y_scale, y_offset, u_scale, u_offset, max_task_error: float,
-                max_joint_speed: float) -> np.ndarray:
+                max_joint_speed: float, max_command: float) -> np.ndarray:
     """The fixed per-run constants of :func:`cycle` in one array (one argument to unbox):
-    [y_scale (4n), y_offset (4n), u_scale (n), u_offset (n), max |dx| (m), max |qd| (rad/s)]."""
+    [y_scale (4n), y_offset (4n), u_scale (n), u_offset (n), max |dx| (m), max |qd_i|
+    (rad/s), max |u_i| (N.m or rad/s)]."""
     return np.concatenate([y_scale, y_offset, u_scale, u_offset,
-                           [max_task_error, max_joint_speed]]).astype(float)
+                           [max_task_error, max_joint_speed, max_command]]).astype(float)
 
 
 @jit
@@ -69,7 +72,7 @@ def cycle(params, conv, theta, theta_next, y_raw, u_raw, rec, row, h):
     c = layout(n, p)
     y_scale, y_offset = conv[:4 * n], conv[4 * n:8 * n]
     u_scale, u_offset = conv[8 * n:9 * n], conv[9 * n:10 * n]
-    max_err, max_speed = conv[10 * n], conv[10 * n + 1]
+    max_err, max_speed, max_u = conv[10 * n], conv[10 * n + 1], conv[10 * n + 2]
     out = rec[row]
     y = out[c.y:c.r]
     status = 0
@@ -89,7 +92,7 @@ def cycle(params, conv, theta, theta_next, y_raw, u_raw, rec, row, h):
         err = 0.0
         for i in range(n):
             err += diag[i] * diag[i]
-            if abs(y[n + i]) > max_speed:
+            if abs(y[n + i]) > max_speed or abs(u[i]) > max_u:
                 status = EXPLODED
         if np.sqrt(err) > max_err:
             status = EXPLODED

@@ -110,7 +110,7 @@ class _Loop:
         lim = scenario.data["limits"]
         self.cols = cyc.layout(n, scenario.theta0.size)
         self.conv = cyc.conversions(ys, yo, inp.scale, inp.offset, lim["max_task_error_m"],
-                                    lim["max_joint_speed_rad_s"])
+                                    lim["max_joint_speed_rad_s"], lim["max_abs_command"])
         self.theta = scenario.theta0.astype(float).copy()
         self.theta_next = np.empty_like(self.theta)
         self.step_fn = compiled_for(cyc.cycle, scenario.params, self.conv, self.theta.copy(),

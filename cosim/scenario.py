@@ -35,6 +35,8 @@ Keys (SI units; defaults in brackets)::
     [limits]                          divergence thresholds
     max_task_error_m = 10.0           [10.0] |x - x_d| beyond which the run has diverged
     max_joint_speed_rad_s = 1000.0    [1000.0] |qd_i| beyond which the run has diverged
+    max_abs_command = 1e6             [1e6] |u_i| (N.m, or rad/s for velocity laws) beyond
+                                      which the run has diverged (never sent to the plant)
 
 Every error names the file, the key and what was expected (:class:`ScenarioError`).
 """
@@ -59,7 +61,8 @@ TOP_KEYS = {"name", "description", "robot", "duration", "step", "start_time", "e
 PLANT_KEYS = {"fmu", "fmi_version", "ports", "parameters", "interface", "isolate"}
 PLANT_INTERFACES = ("auto", "CoSimulation", "ModelExchange")
 INITIAL_KEYS = {"q", "qd", "ahat_d", "ahat_k"}
-LIMIT_DEFAULTS = {"max_task_error_m": 10.0, "max_joint_speed_rad_s": 1000.0}
+LIMIT_DEFAULTS = {"max_task_error_m": 10.0, "max_joint_speed_rad_s": 1000.0,
+                  "max_abs_command": 1.0e6}
 #: Keys holding file paths: relative to the scenario file in it, to the current folder when
 #: they come as overrides (``--set plant.fmu=my.fmu``).
 PATH_KEYS = ("plant.fmu", "plant.ports")

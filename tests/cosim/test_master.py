@@ -149,3 +149,16 @@ def test_recorded_state_is_the_estimate_before_the_update(tmp_path):
     df = api.run(sc, tmp_path / "run").timeseries()
     np.testing.assert_array_equal(df.loc[0, ["ahat_k1", "ahat_k2", "ahat_k3"]], [4.0, 5.0, 2.0])
     assert (df.loc[1, ["ahat_d1", "ahat_d2"]] != 0).all()
+
+
+def test_a_runaway_command_is_a_divergence_not_sent_to_the_plant(tmp_path):
+    """Controller II with Gamma_d = 20 commands torques that would make the FMU's own state
+    non-finite within one step; the limit on |u| catches it first: diverged, not failed."""
+    result = api.run(api.load_scenario("controller2", {"law.Gamma_d": 20.0}), tmp_path / "r")
+    m = result.metrics
+    assert m["status"] == "diverged", m["message"]
+    df = result.timeseries()
+    last = df.iloc[-1]
+    assert last["status"] == 3 and max(abs(last["tau1"]), abs(last["tau2"])) > 1e6
+    assert max(abs(last["qd1"]), abs(last["qd2"])) < 1000.0   # the speed limit did not act
+    assert (df[["tau1", "tau2"]].iloc[:-1].abs() <= 1e6).all().all()
