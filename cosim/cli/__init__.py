@@ -15,7 +15,8 @@ import traceback
 from cosim.errors import RobocosimError
 
 #: Subcommand modules, in the order ``robocosim --help`` lists them.
-SUBCOMMANDS = ("run", "paper", "scenarios", "scenario_show", "inspect_fmu", "build_fmus")
+SUBCOMMANDS = ("run", "paper", "sweep", "scenarios", "scenario_show", "inspect_fmu",
+               "build_fmus")
 
 
 def build_parser() -> argparse.ArgumentParser:
