@@ -1,0 +1,254 @@
+"""Linear certainty-equivalence models of the paper's laws in task space (python-control).
+
+With exact parameters and no adaptation every law of the paper reduces, at a frozen
+configuration q, to linear feedback on a task-space plant (Sec. IV, certainty equivalence).
+Writing dx = x - x_d, e = J s = dx' + alpha P dx:
+
+    torque laws:    x'' = u                                (computed torque, exact M, C)
+                    u = xdd_d - Kv dx' - Kp dx,  Kp = Lam alpha P,  Kv = alpha P + Lam
+    velocity laws:  x' = v,  v' = kv (u - v) [+ ki xi, xi' = u - v]   (the plant's servo)
+                    u = xd_d - alpha P dx                  (u = J qr_d, the joint command)
+
+    law                   P          Lam (task-space gain of the s loop)
+    estimated_inertia     I          lambda_c I                     (eq. 21: s' = -lambda_c s)
+    controller1           I          J M^-1 K J^-1                  (M s' + C s = -K s)
+    controller2           J J^T      J M^-1 K J^-1                  (eq. a9)
+    transpose_jacobian    I          J M^-1 J^T K
+    velocity_controller1  I          -  (servo bandwidth kv)
+    velocity_controller2  J J^T      -
+
+For the estimated-inertia law this is dx'' + (alpha + lambda_c) dx' + alpha lambda_c dx = 0
+per axis, poles -alpha and -lambda_c (Theorem 3). Dropped: C s and J' s (second order in
+the errors at fixed reference speed) and the motion of q, which makes J, M and hence the
+poles of the coupled laws drift along a run.
+
+The sampled loop follows the master's exchange order (DESIGN.md): y_k is sampled at t_k,
+the law computes u_k from it at once, u_k is held over [t_k, t_k + h]. The plant is
+discretised with a zero-order hold (``control.c2d(..., "zoh")``) and closed with the same
+static feedback, without extra delay: A_k = Phi - Gamma F. For torque laws the hold is on
+the *task* acceleration here, on the joint torque in the plant: :func:`held_torque_jerk`
+measures what that neglects.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from controller import robots
+
+TORQUE_LAWS = ("estimated_inertia", "controller1", "controller2", "transpose_jacobian")
+VELOCITY_LAWS = ("velocity_controller1", "velocity_controller2")
+
+
+@dataclass(frozen=True)
+class Servo:
+    """The plant's joint-velocity servo, qdd = kv (u - qd) + ki int(u - qd) (PLANT.md).
+
+    ``kv = None`` stands for an ideal velocity source (qd = u).
+    """
+
+    kv: float | None
+    ki: float = 0.0
+
+
+@dataclass(frozen=True)
+class TaskLoop:
+    """A law's frozen-configuration certainty-equivalence model: u = G r - F z.
+
+    Attributes
+    ----------
+    law : str
+        The law's name.
+    n : int
+        Task coordinates.
+    plant : control.StateSpace
+        Continuous plant; state z = [x (m), v (m/s)] (plus the servo integral for a PI
+        servo), input u (task acceleration m/s2 or task velocity command m/s), output x.
+    F : (n, nz) ndarray
+        State feedback.
+    G : (n, 3n) ndarray
+        Gain on the reference r = [x_d, xd_d, xdd_d].
+    """
+
+    law: str
+    n: int
+    plant: control.StateSpace
+    F: np.ndarray
+    G: np.ndarray
+
+    def _output(self):
+        nz = self.plant.nstates
+        C = np.zeros((self.n, nz))
+        C[:, :self.n] = np.eye(self.n)
+        D = np.zeros((self.n, 3 * self.n))
+        D[:, :self.n] = -np.eye(self.n)
+        return C, D
+
+    def closed_loop(self) -> control.StateSpace:
+        """Continuous closed loop from r to the error dx = x - x_d."""
+        A, B = self.plant.A, self.plant.B
+        return control.ss(A - B @ self.F, B @ self.G, *self._output())
+
+    def sampled(self, h: float) -> control.StateSpace:
+        """The loop the master runs: ZOH plant at period ``h`` (s), feedback at once."""
+        _positive("h", h)
+        Pd = control.c2d(self.plant, h, method="zoh")
+        return control.ss(Pd.A - Pd.B @ self.F, Pd.B @ self.G, *self._output(), h)
+
+    def discretised(self, h: float) -> control.StateSpace:
+        """The continuous closed loop itself sampled (ZOH on r): poles exp(s h)."""
+        _positive("h", h)
+        return control.c2d(self.closed_loop(), h, method="zoh")
+
+    def state(self, x, v) -> np.ndarray:
+        """Plant state for task position ``x`` (m) and velocity ``v`` (m/s)."""
+        z = np.zeros(self.plant.nstates)
+        z[:self.n], z[self.n:2 * self.n] = x, v
+        return z
+
+
+def _positive(name: str, value: float) -> float:
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"{name}: expected a positive number, got {value!r}")
+    return float(value)
+
+
+def torque_loop(alpha_P, Lam, law: str = "torque") -> TaskLoop:
+    """Computed-torque model: x'' = u, u = xdd_d - (alpha P + Lam) dx' - Lam alpha P dx."""
+    alpha_P, Lam = np.atleast_2d(alpha_P), np.atleast_2d(Lam)
+    n = alpha_P.shape[0]
+    I, Z = np.eye(n), np.zeros((n, n))
+    plant = control.ss(np.block([[Z, I], [Z, Z]]), np.vstack([Z, I]), np.hstack([I, Z]), Z)
+    Kp, Kv = Lam @ alpha_P, alpha_P + Lam
+    return TaskLoop(law, n, plant, np.hstack([Kp, Kv]), np.hstack([Kp, Kv, I]))
+
+
+def velocity_loop(alpha_P, servo: Servo, law: str = "velocity") -> TaskLoop:
+    """Velocity-command model: u = xd_d - alpha P dx through the plant's servo."""
+    alpha_P = np.atleast_2d(alpha_P)
+    n = alpha_P.shape[0]
+    I, Z = np.eye(n), np.zeros((n, n))
+    if servo.kv is None:
+        plant = control.ss(Z, I, I, Z)
+        return TaskLoop(law, n, plant, alpha_P, np.hstack([alpha_P, I, Z]))
+    kv = _positive("servo kv", servo.kv)
+    if servo.ki:
+        A = np.block([[Z, I, Z], [Z, -kv * I, servo.ki * I], [Z, -I, Z]])
+        B = np.vstack([Z, kv * I, I])
+    else:
+        A, B = np.block([[Z, I], [Z, -kv * I]]), np.vstack([Z, kv * I])
+    plant = control.ss(A, B, np.hstack([I, np.zeros((n, A.shape[0] - n))]), Z)
+    F = np.hstack([alpha_P, np.zeros((n, A.shape[0] - n))])
+    return TaskLoop(law, n, plant, F, np.hstack([alpha_P, I, Z]))
+
+
+def task_gains(law: str, params, model, a_d, a_k, q):
+    """(alpha P, Lam) of ``law`` at the configuration ``q`` (rad); Lam is None for
+    velocity laws. See the module docstring for the table."""
+    if law not in TORQUE_LAWS + VELOCITY_LAWS:
+        raise ValueError(f"unknown law {law!r}; expected one of "
+                         f"{list(TORQUE_LAWS + VELOCITY_LAWS)}")
+    tok, q = model.token, np.asarray(q, dtype=float)
+    J = robots.jacobian(tok, q, np.asarray(a_k, float))
+    coupled = law in ("controller2", "velocity_controller2")
+    alpha_P = params.alpha * (J @ J.T if coupled else np.eye(model.n))
+    if law in VELOCITY_LAWS:
+        return alpha_P, None
+    if law == "estimated_inertia":
+        return alpha_P, params.lambda_c * np.eye(model.n)
+    M = robots.inertia(tok, q, np.asarray(a_d, float))
+    if law == "transpose_jacobian":
+        return alpha_P, J @ np.linalg.solve(M, J.T) @ params.K
+    return alpha_P, J @ np.linalg.solve(M, params.K) @ np.linalg.inv(J)
+
+
+def frozen_loop(law: str, params, model, a_d, a_k, q, servo: Servo | None = None) -> TaskLoop:
+    """The certainty-equivalence model of ``law`` at the configuration ``q`` (rad).
+
+    Parameters
+    ----------
+    law : str
+        One of :data:`TORQUE_LAWS` or :data:`VELOCITY_LAWS`.
+    params : NamedTuple
+        The law's parameters (``alpha``; ``K`` or ``lambda_c`` for torque laws).
+    model : RobotModel
+    a_d, a_k : array_like
+        The true parameters (the estimates equal them: certainty equivalence).
+    q : (n,) array_like
+    servo : Servo, optional
+        Required for velocity laws.
+
+    Raises
+    ------
+    ValueError
+        For an unknown law, or a velocity law without ``servo``.
+    """
+    alpha_P, Lam = task_gains(law, params, model, a_d, a_k, q)
+    if Lam is not None:
+        return torque_loop(alpha_P, Lam, law)
+    if servo is None:
+        raise ValueError(f"{law}: a velocity law's model needs the plant's servo")
+    return velocity_loop(alpha_P, servo, law)
+
+
+def decay_rate(poles, dt: float | None = None) -> float:
+    """Slowest decay rate (1/s) of s-plane poles, or of z-plane poles of period ``dt``."""
+    poles = np.asarray(poles, dtype=complex)
+    rates = -poles.real if dt is None else -np.log(np.abs(poles)) / dt
+    return float(np.min(rates))
+
+
+def reference_samples(trajectory, t) -> np.ndarray:
+    """Rows r_k = [x_d, xd_d, xdd_d] at the times ``t`` (s)."""
+    return np.asarray(trajectory.sample(np.asarray(t, dtype=float)))
+
+
+def tracking_error(sampled: control.StateSpace, r: np.ndarray, z0) -> np.ndarray:
+    """Error rows dx_k (m) of the sampled loop driven by the reference rows ``r`` from z0."""
+    steps = np.arange(r.shape[0]) * sampled.dt
+    resp = control.forced_response(sampled, steps, r.T, np.asarray(z0, dtype=float))
+    return np.atleast_2d(resp.outputs).T
+
+
+def circle_floor(sys: control.StateSpace, omega: float, radius: float) -> float:
+    """RMS steady error (m) on a planar circle, from the frequency response at ``omega``.
+
+    The reference is x_d = Re(X e^{j omega t}), X = radius [1, -j, 0, ...]; the steady error
+    is Re(E e^{j omega t}) with E = H(e^{j omega h}) R (or H(j omega) for continuous sys), and
+    its RMS over a period is |E| / sqrt(2). At the sample instants only, for sampled loops.
+    """
+    n = sys.noutputs
+    X = np.zeros(n, dtype=complex)
+    X[0], X[1] = radius, -1j * radius
+    R = np.concatenate([X, 1j * omega * X, -omega**2 * X])
+    arg = 1j * omega if sys.isctime() else np.exp(1j * omega * sys.dt)
+    E = np.asarray(sys(arg)).reshape(n, 3 * n) @ R
+    return float(np.linalg.norm(E) / np.sqrt(2.0))
+
+
+def held_torque_jerk(model, a_d, a_k, q, qd, tau, delta: float = 1e-5) -> np.ndarray:
+    """Task-space jerk (m/s3) of the true plant itself while the torque ``tau`` is held.
+
+    The sampled model holds the task acceleration constant over a step; the plant holds the
+    joint torque, under which x'' = J M^-1 (tau - C qd - g) + J' qd still changes. This is its
+    rate of change along the motion (central difference over +-delta s), the part of the
+    within-step motion the linear model leaves out.
+    """
+    tok = model.token
+    a_d, a_k = np.asarray(a_d, float), np.asarray(a_k, float)
+
+    def flow(q, qd):
+        M = robots.inertia(tok, q, a_d)
+        rhs = tau - robots.coriolis(tok, q, qd, a_d) @ qd - robots.gravity(tok, q, a_d)
+        qdd = np.linalg.solve(M, rhs)
+        xdd = robots.jacobian(tok, q, a_k) @ qdd + robots.jacobian_dot(tok, q, qd, a_k) @ qd
+        return qdd, xdd
+
+    q, qd, tau = (np.asarray(v, dtype=float) for v in (q, qd, tau))
+    qdd, _ = flow(q, qd)
+    _, plus = flow(q + delta * qd + 0.5 * delta**2 * qdd, qd + delta * qdd)
+    _, minus = flow(q - delta * qd + 0.5 * delta**2 * qdd, qd - delta * qdd)
+    return (plus - minus) / (2.0 * delta)
