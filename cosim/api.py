@@ -31,13 +31,30 @@ def default_out(scenario: Scenario) -> Path:
     return Path("runs") / scenario.name
 
 
-def run(scenario: Scenario, out: str | Path | None = None, *, progress: bool = False
-        ) -> RunResult:
-    """Run ``scenario`` into the folder ``out`` (default ``runs/<name>``)."""
-    return master.run(scenario, out or default_out(scenario), progress=progress)
+def run(scenario: Scenario, out: str | Path | None = None, *, progress: bool = False,
+        report: bool = True) -> RunResult:
+    """Run ``scenario`` into the folder ``out`` (default ``runs/<name>``).
+
+    With ``report`` (the default) the run folder gets its report.html, whatever the run's
+    status: a diverged or failed run is reported too.
+    """
+    result = master.run(scenario, out or default_out(scenario), progress=progress)
+    if report:
+        from reports import write_run_report
+
+        write_run_report(result.folder)
+    return result
 
 
-def run_paper(out: str | Path = "runs/paper", *, progress: bool = False) -> list[RunResult]:
-    """Every scenario of the paper's Sec. V into ``out/<name>``."""
+def run_paper(out: str | Path = "runs/paper", *, progress: bool = False,
+              report: bool = True) -> list[RunResult]:
+    """Every scenario of the paper's Sec. V into ``out/<name>``; with ``report``, each run's
+    report.html and ``out/index.html`` comparing them against the paper's claims."""
     out = Path(out)
-    return [run(load_scenario(name), out / name, progress=progress) for name in PAPER_SCENARIOS]
+    results = [run(load_scenario(name), out / name, progress=progress, report=report)
+               for name in PAPER_SCENARIOS]
+    if report:
+        from reports import write_suite_report
+
+        write_suite_report(out, [r.folder for r in results])
+    return results

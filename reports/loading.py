@@ -1,0 +1,139 @@
+"""What a report reads from a run folder: manifest, scenario, metrics, analysis.
+
+Nothing is rerun. A run folder without ``manifest.json`` or with an unreadable file is a
+:class:`~cosim.errors.RunFolderError`. A run that was killed before it wrote
+``metrics.json`` still gets a report (marked unfinished): that is when one matters most.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from cosim.errors import RunFolderError
+from cosim.runfolder import MARKER, read_json
+from reports import analysis as analysis_file
+from reports import series
+
+#: metrics.json statuses of a run that ended (``incomplete`` marks one still going or killed).
+FINISHED = ("ok", "diverged", "failed")
+
+
+@dataclass
+class RunData:
+    """One run folder, read for reporting.
+
+    Attributes
+    ----------
+    folder : Path
+        The run folder.
+    manifest, scenario : dict
+        ``manifest.json`` and the resolved ``scenario.toml``.
+    metrics : dict or None
+        ``metrics.json``; None when the run did not finish writing it.
+    analysis : Analysis or None
+        The checked ``analysis.json`` where present.
+    columns : list of str
+        The recorded time-series columns.
+    warnings : list of str
+        Problems the report shows (unfinished run, unusable analysis.json).
+    """
+
+    folder: Path
+    manifest: dict[str, Any]
+    scenario: dict[str, Any]
+    metrics: dict[str, Any] | None
+    analysis: analysis_file.Analysis | None
+    columns: list[str]
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def name(self) -> str:
+        return str(self.manifest.get("scenario", {}).get("name") or self.folder.name)
+
+    @property
+    def law(self) -> dict[str, Any]:
+        return self.manifest.get("law") or {}
+
+    @property
+    def status(self) -> str:
+        return str(self.metrics["status"]) if self.metrics else "incomplete"
+
+    @property
+    def torque(self) -> bool:
+        return self.law.get("command", "torque") == "torque"
+
+    def indexed(self, prefix: str) -> list[str]:
+        """Recorded columns ``prefix1, prefix2, ...`` in order."""
+        out, i = [], 1
+        while f"{prefix}{i}" in self.columns:
+            out.append(f"{prefix}{i}")
+            i += 1
+        return out
+
+
+def is_run_folder(path: Path) -> bool:
+    return (Path(path) / MARKER).is_file()
+
+
+def _scenario(folder: Path) -> dict[str, Any]:
+    from cosim.tomlio import load_toml
+
+    path = folder / "scenario.toml"
+    if not path.is_file():
+        raise RunFolderError(f"{path}: missing (is {folder} a run folder?)")
+    return load_toml(path, RunFolderError)
+
+
+def _metrics(folder: Path, warnings: list[str]) -> dict[str, Any] | None:
+    path = folder / "metrics.json"
+    if not path.exists():
+        warnings.append("metrics.json is missing: the run did not finish (it was killed or "
+                        "is still running); the figures show every row recorded so far.")
+        return None
+    metrics = read_json(path)
+    if not isinstance(metrics, dict) or "status" not in metrics:
+        raise RunFolderError(f"{path}: expected a JSON object with a 'status' key")
+    if metrics["status"] not in FINISHED:
+        warnings.append(f"The run did not finish (metrics.json status "
+                        f"{metrics['status']!r}: {metrics.get('message') or 'no message'}); "
+                        f"the figures show every row recorded so far.")
+    return metrics
+
+
+def load_run(folder: str | Path) -> RunData:
+    """Read the run folder ``folder`` for a report."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise RunFolderError(f"{folder}: no such folder (expected a run folder)")
+    if not is_run_folder(folder):
+        raise RunFolderError(f"{folder}: not a run folder (no {MARKER})")
+    manifest = read_json(folder / MARKER)
+    if not isinstance(manifest, dict):
+        raise RunFolderError(f"{folder / MARKER}: expected a JSON object")
+    warnings: list[str] = []
+    metrics = _metrics(folder, warnings)
+    analysis = None
+    path = folder / analysis_file.FILE_NAME
+    if path.exists():
+        try:
+            analysis = analysis_file.load(path)
+        except (OSError, json.JSONDecodeError, analysis_file.AnalysisFormatError) as exc:
+            warnings.append(f"{analysis_file.FILE_NAME} is not usable, so the linear analysis "
+                            f"is left out: {exc}")
+    return RunData(folder, manifest, _scenario(folder), metrics, analysis,
+                   series.available_columns(folder), warnings)
+
+
+def runs_in_suite(folder: str | Path) -> list[Path]:
+    """The run folders directly inside the suite folder ``folder``, in name order."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise RunFolderError(f"{folder}: no such folder (expected a suite folder)")
+    runs = sorted(p for p in folder.iterdir() if p.is_dir() and is_run_folder(p))
+    if not runs:
+        raise RunFolderError(f"{folder}: neither a run folder (no {MARKER}) nor a suite "
+                             f"folder (no sub-folder holds a run)")
+    return runs

@@ -1,0 +1,158 @@
+"""The figures of one run: the paper's error and torque plots, estimates, det(J_hat), |s|.
+
+Signals are decimated (:mod:`reports.series`) to a few thousand points per trace; the
+command recorded on the row where a run stopped was never applied, so it is not drawn.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from reports import plotly_spec as ps
+from reports import series
+from reports.loading import RunData
+from reports.page import Figures
+
+#: The paper's figure numbers (error, torque) for the laws it plots.
+PAPER_FIGURES = {"controller1": (1, 2), "controller2": (3, 4), "transpose_jacobian": (5, 6),
+                 "estimated_inertia": (7, None)}
+MAX_POINTS = 2000
+
+
+def _norm(cols: list[str], scale: float = 1.0):
+    return lambda p: scale * np.sqrt(sum(p[c] ** 2 for c in cols))
+
+
+def _applied(col: str):
+    return lambda p: np.where(p["status"] == 0, p[col], np.nan)
+
+
+def signals(run: RunData) -> tuple[dict, list[str]]:
+    """What to draw for ``run``: derivations by name, and the columns they read."""
+    dx, s = run.indexed("dx"), run.indexed("s")
+    u = run.indexed("tau") if run.torque else run.indexed("qd_cmd")
+    est = run.indexed("ahat_d") + run.indexed("ahat_k")
+    sig = {c: (lambda p, c=c: 1e3 * p[c]) for c in dx}
+    sig["err"] = _norm(dx, 1e3)
+    sig.update({c: _applied(c) for c in u})
+    sig.update({c: (lambda p, c=c: p[c]) for c in est})
+    if "det_J_hat" in run.columns:
+        sig["det"] = lambda p: np.abs(p["det_J_hat"])
+    if s:
+        sig["s"] = _norm(s)
+    return sig, [*dx, *u, *est, *s, "status", *(["det_J_hat"] if "det_J_hat" in run.columns
+                                                 else [])]
+
+
+def read(run: RunData) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The decimated signals of ``run``."""
+    sig, cols = signals(run)
+    return series.decimated(run.folder, sig, cols, MAX_POINTS)
+
+
+def marks(run: RunData, window: bool = True) -> list[dict]:
+    """Shapes every time plot of the run carries: error window, divergence time."""
+    shapes = []
+    m = run.metrics or {}
+    if window and m.get("error_window_s"):
+        w0, w1 = m["error_window_s"]
+        shapes.append(ps.band(w0, w1, "error window"))
+    if m.get("status") in ("diverged", "failed") and m.get("diverged_at_s") is not None:
+        shapes.append(ps.vline(m["diverged_at_s"], f"{m['status']} at {m['diverged_at_s']:.4g} s"))
+    return shapes
+
+
+def _paper_ref(run: RunData, which: int) -> str:
+    fig = PAPER_FIGURES.get(run.law.get("name"), (None, None))[which]
+    return f" Compare the paper's Fig. {fig}." if fig else ""
+
+
+def error_figures(run: RunData, data, figs: Figures) -> list[dict]:
+    dx = run.indexed("dx")
+    traces = [ps.line(*data[c], f"Δx{i + 1} = x{i + 1} − x_d{i + 1}", ps.COLORS[i])
+              for i, c in enumerate(dx)]
+    comp = figs.add("fig-error", ps.figure(traces, xlabel="t [s]", ylabel="Δx [mm]",
+                                           shapes=marks(run)),
+                    "Task-space tracking error, components",
+                    "Δx = x − x_d, the tool tip's position minus the desired one, per task "
+                    "axis. The grey band is the error window of the metrics." + _paper_ref(run, 0))
+    norm = figs.add("fig-error-norm", ps.figure(
+        [ps.line(*data["err"], "|Δx|", ps.COLORS[0])], xlabel="t [s]", ylabel="|Δx| [mm]",
+        log_y=True, shapes=marks(run)), "Task-space tracking error, norm (log scale)",
+        "|x − x_d| on a log scale: exponential convergence is a straight line here.",
+        wide=True)
+    return [comp, norm]
+
+
+def command_figure(run: RunData, data, figs: Figures) -> dict:
+    cols = run.indexed("tau") if run.torque else run.indexed("qd_cmd")
+    label = "τ{i}" if run.torque else "q̇{i},cmd"
+    traces = [ps.line(*data[c], label.format(i=i + 1), ps.COLORS[i])
+              for i, c in enumerate(cols)]
+    if run.torque:
+        title, ylabel = "Joint torques", "τ [N·m]"
+        caption = "The torques the law commanded, held over each step." + _paper_ref(run, 1)
+    else:
+        title, ylabel = "Joint velocity commands", "q̇_cmd [rad/s]"
+        caption = ("This law commands joint velocities to the FMU's own velocity servo "
+                   "(paper Remark 3); the servo's torques are not recorded.")
+    return figs.add("fig-command", ps.figure(traces, xlabel="t [s]", ylabel=ylabel,
+                                             shapes=marks(run, window=False)), title, caption)
+
+
+def estimate_figure(run: RunData, data, figs: Figures, kind: str) -> dict | None:
+    cols = run.indexed(f"ahat_{kind}")
+    if not cols:
+        return None
+    names = (run.manifest.get("robot") or {}).get(f"a{kind}_names") or []
+    true = ((run.manifest.get("true_parameters") or {}).get(f"a_{kind}")) or None
+    traces, shapes = [], marks(run, window=False)
+    for i, c in enumerate(cols):
+        color = ps.COLORS[i % len(ps.COLORS)]
+        label = f"â_{kind}{i + 1}" + (f" ({names[i]})" if i < len(names) else "")
+        traces.append(ps.line(*data[c], label, color))
+        if true and i < len(true) and true[i] is not None:
+            t = data[c][0]
+            span = [t[0], t[-1]] if t.size else [0.0, 0.0]
+            traces.append(ps.line(span, [true[i]] * 2, f"a_{kind}{i + 1} true", color,
+                                  dash="dash", width=1))
+    what = "dynamic" if kind == "d" else "kinematic"
+    caption = (f"Estimated {what} parameters (solid) and their true values (dashed, same "
+               f"colour)." if true else f"Estimated {what} parameters; the plant's true "
+               f"values are not known to robocosim for this FMU.")
+    unit = "[m]" if kind == "k" else "[model units]"
+    return figs.add(f"fig-ahat-{kind}", ps.figure(traces, xlabel="t [s]", ylabel=f"â_{kind} {unit}",
+                                                 shapes=shapes),
+                    f"{what.capitalize()} parameter estimates â_{kind}", caption)
+
+
+def diagnostic_figures(run: RunData, data, figs: Figures) -> list[dict]:
+    out = []
+    if "det" in data:
+        out.append(figs.add("fig-det", ps.figure(
+            [ps.line(*data["det"], "|det Ĵ|", ps.COLORS[4])], xlabel="t [s]",
+            ylabel="|det Ĵ| [m²]", shapes=marks(run, window=False)),
+            "|det Ĵ|, the estimated Jacobian's determinant",
+            "The laws invert Ĵ(q, â_k): a value near zero means the estimated kinematics are "
+            "near-singular."))
+    if "s" in data:
+        out.append(figs.add("fig-s", ps.figure(
+            [ps.line(*data["s"], "|s|", ps.COLORS[5])], xlabel="t [s]", ylabel="|s| [rad/s]",
+            log_y=True, shapes=marks(run, window=False)),
+            "|s|, the sliding vector (log scale)",
+            "s = q̇ − q̇_r, the joint velocity minus the reference velocity of eq. (6)."))
+    return out
+
+
+def sections(run: RunData, data, figs: Figures) -> list[dict]:
+    """The figure sections of a run report, in page order (``data`` from :func:`read`)."""
+    errors = error_figures(run, data, figs)
+    command = command_figure(run, data, figs)
+    estimates = [f for f in (estimate_figure(run, data, figs, "d"),
+                             estimate_figure(run, data, figs, "k")) if f]
+    return [
+        {"anchor": "tracking", "title": "Tracking error and command", "intro": "",
+         "figures": [errors[0], command, errors[1]]},
+        {"anchor": "estimates", "title": "Parameter estimates and diagnostics", "intro": "",
+         "figures": [*estimates, *diagnostic_figures(run, data, figs)]},
+    ]
