@@ -16,7 +16,7 @@ from cosim.errors import RobocosimError
 
 #: Subcommand modules, in the order ``robocosim --help`` lists them.
 SUBCOMMANDS = ("run", "paper", "sweep", "scenarios", "scenario_show", "inspect_fmu",
-               "build_fmus", "report")
+               "build_fmus", "report", "analyze", "design")
 
 
 def build_parser() -> argparse.ArgumentParser:
