@@ -12,7 +12,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
         description="Predict poles (s and z), decay rate and error floor of the law's linear "
                     "model with exact parameters, sampled as the master runs it; run the "
                     "exact-parameter, adaptation-off companion into RUN/companion/; compare; "
-                    "write RUN/analysis.json. A scenario argument is run first.")
+                    "write RUN/analysis.json and rewrite RUN/report.html with it. A "
+                    "scenario argument is run first.")
     p.add_argument("target", metavar="SCENARIO|RUN_DIR",
                    help="a run folder, or a bundled scenario name / .toml file to run first")
     p.add_argument("--out", metavar="DIR",
@@ -20,6 +21,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--set", dest="sets", metavar="KEY=VALUE", action="append", default=[],
                    help="override a scenario key (scenario argument only; repeatable)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--no-report", action="store_true",
+                   help="do not rewrite RUN/report.html with the analysis")
     p.set_defaults(func=run)
     return p
 
@@ -87,7 +90,11 @@ def run(args) -> int:
         folder = Path(args.target)
     else:
         scenario = api.load_scenario(args.target, parse_assignments(args.sets))
-        folder = api.run(scenario, args.out, progress=not args.quiet).folder
+        folder = api.run(scenario, args.out, progress=not args.quiet, report=False).folder
     result = analysis.analyze(folder, progress=not args.quiet)
     print("\n".join(lines(result, folder)))
+    if not args.no_report:
+        from reports import write_run_report
+
+        print(f"report: {write_run_report(folder)}")
     return 0

@@ -191,6 +191,7 @@ def test_analyze_cli_runs_a_scenario_then_analyses_it(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "decay rate of |dx| [1/s]: continuous model 10, sampled model 8.727" in text
     assert (out / "analysis.json").is_file() and (out / "companion" / "manifest.json").is_file()
+    assert f"report: {out / 'report.html'}" in text and (out / "report.html").is_file()
     written = json.loads((out / "analysis.json").read_text())
     assert written["error_window_s"] == [4.0, 6.0]
 
