@@ -27,11 +27,13 @@ class Cluster:
     ``client``: an existing ``distributed.Client`` (the caller owns it); else ``scheduler``:
     the address of a running Dask scheduler (``tcp://host:8786``); else ``workers``: the
     number of LocalCluster worker processes (None: one per core, 0: no Dask, this process).
+    ``connect_timeout_s``: how long to try reaching ``scheduler``.
     """
 
     workers: int | None = None
     scheduler: str | None = None
     client: Any = None
+    connect_timeout_s: float = 10.0
 
     def __post_init__(self):
         if self.workers is not None and self.workers < 0:
@@ -60,16 +62,16 @@ class Cluster:
 
 @contextlib.contextmanager
 def client_for(cluster: Cluster, tasks: int) -> Iterator[Any]:
-    """A ``distributed.Client`` for ``cluster`` (None when it is serial), closed on exit
-    unless the caller gave it.
+    """A ``distributed.Client`` for ``cluster`` (None when it is serial or there are no
+    ``tasks``), closed on exit unless the caller gave it.
 
     Raises
     ------
     ClusterError
         The scheduler cannot be reached or the local cluster does not start.
     """
-    if cluster.serial:
-        yield None
+    if cluster.serial or (tasks == 0 and cluster.client is None):
+        yield None           # nothing to run: no cluster to start or reach
         return
     if cluster.client is not None:
         yield cluster.client
@@ -78,7 +80,7 @@ def client_for(cluster: Cluster, tasks: int) -> Iterator[Any]:
 
     if cluster.scheduler:
         try:
-            client = Client(cluster.scheduler, timeout="10s")
+            client = Client(cluster.scheduler, timeout=cluster.connect_timeout_s)
         except (OSError, TimeoutError) as exc:
             raise ClusterError(f"--scheduler {cluster.scheduler}: cannot connect ({exc}); "
                                f"expected a running `dask scheduler` address such as "

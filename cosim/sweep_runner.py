@@ -42,13 +42,13 @@ METRIC_COLUMNS = ("diverged_at_s", "max_err_m", "rms_err_m", "final_err_m", "min
 TABLE_SECONDS = 2.0
 #: FMUs are not thread-safe: one member at a time per process, whatever the worker threads.
 _ONE_AT_A_TIME = threading.Lock()
-_PROCESS = {"members": 0}
 
 
 @dataclass
 class SweepResult:
-    """A finished sweep: its folder and table; ``task_s`` holds (seconds, first member of its
-    process) for each member run now."""
+    """A finished sweep: its folder and table; ``task_s`` holds (seconds, first of its
+    process) for each member run now that got as far as a run (imports and kernel loading are
+    paid by the first one in each process)."""
 
     folder: Path
     table: object                     # pandas.DataFrame
@@ -64,13 +64,11 @@ def run_member(task: dict) -> dict:
     """Run one member in this process (a Dask worker's, or the caller's); never raises.
 
     ``task`` has ``base``, ``overrides`` and ``folder``; the result has ``status``,
-    ``message``, ``metrics`` (None if nothing ran), ``task_s`` and ``cold`` (the first member
-    this process ran: it paid the imports and the kernels' loading).
+    ``message``, ``metrics`` (None if nothing ran), ``task_s`` (seconds in this function)
+    and ``pid`` (of the process that ran it).
     """
     with _ONE_AT_A_TIME:
         t0 = time.perf_counter()
-        cold = _PROCESS["members"] == 0
-        _PROCESS["members"] += 1
         try:
             from cosim import master
 
@@ -83,7 +81,7 @@ def run_member(task: dict) -> dict:
         except Exception as exc:  # noqa: BLE001 - a member's crash must not stop the sweep
             out = {"status": "failed", "message": f"{type(exc).__name__}: {exc}",
                    "metrics": None}
-        return {**out, "task_s": time.perf_counter() - t0, "cold": cold, "pid": os.getpid()}
+        return {**out, "task_s": time.perf_counter() - t0, "pid": os.getpid()}
 
 
 def _finished(folder: Path, sc: scenarios.Scenario) -> dict | None:
@@ -170,21 +168,26 @@ def write_table(folder: Path, rows: list[dict]):
     return table
 
 
-def prepare_folder(sweep: Sweep, out: Path) -> Path:
-    """Create or reuse the sweep folder ``out``; refuse a non-empty folder of anything else."""
+def check_folder(out: str | Path) -> Path:
+    """``out`` as an absolute path, if it is absent, empty or a sweep folder (nothing is
+    written); a non-empty folder of anything else is refused."""
     out = Path(out).resolve()
     if out.exists() and (not out.is_dir() or (any(out.iterdir())
                                               and not (out / MARKER).is_file())):
         raise SweepError(f"{out}: exists and is not a sweep folder; refusing to write into "
                          f"it (choose another --out)")
-    (out / "runs").mkdir(parents=True, exist_ok=True)
-    (out / "sweep.toml").write_text(sweep.text, encoding="utf-8")
-    runfolder.write_json(out / MARKER, {
+    return out
+
+
+def write_definition(sweep: Sweep, folder: Path) -> None:
+    """sweep.toml, sweep.json and runs/ in ``folder``."""
+    (folder / "runs").mkdir(parents=True, exist_ok=True)
+    (folder / "sweep.toml").write_text(sweep.text, encoding="utf-8")
+    runfolder.write_json(folder / MARKER, {
         "robocosim_sweep": 1, "name": sweep.name, "description": sweep.description,
         "source": sweep.source, "seed": sweep.seed, "grid_keys": list(sweep.grid_keys),
         "random_keys": list(sweep.random_keys), "updated_utc": runfolder.utc_now(),
         "members": [m.to_dict() for m in sweep.members]})
-    return out
 
 
 def _serial(tasks):
@@ -213,36 +216,47 @@ def run_sweep(sweep: Sweep, out: str | Path, cluster: Cluster = Cluster(), *,
               progress: bool = True) -> SweepResult:
     """Run every unfinished member of ``sweep`` into ``out`` and write the table.
 
-    Raises only for bad input before anything runs (an unusable ``out``, a bundled FMU that
-    cannot be built, a cluster that cannot be reached).
+    Raises only for bad input before anything is written (an unusable ``out``, a bundled FMU
+    that cannot be built, a cluster that cannot be reached or started).
     """
     from fmus.build import ensure_bundled
 
-    folder = prepare_folder(sweep, out)
+    folder = check_folder(out)
     known, tasks, versions = _plan(sweep, folder / "runs")
     for version in sorted(versions):      # build once here, before any worker needs it
         ensure_bundled(version)
     members = {m.index: m for m in sweep.members}
-    rows = [table_row(members[i], o, folder / "runs") for i, o in known.items()]
-    timings: list[tuple[float, bool]] = []
-    bar = _bar(sweep, len(sweep.members), len(known), progress)
-    last = time.monotonic()
-    try:
-        with client_for(cluster, len(tasks)) as client, contextlib.closing(
-                _serial(tasks) if client is None else _on_dask(client, tasks)) as outcomes:
-            for task, outcome in outcomes:
-                rows.append(table_row(members[task["index"]], outcome, folder / "runs"))
-                if "task_s" in outcome:
-                    timings.append((outcome["task_s"], outcome["cold"]))
-                bar.update(1)
-                if time.monotonic() - last > TABLE_SECONDS:
-                    write_table(folder, rows)
-                    last = time.monotonic()
-    finally:
-        bar.close()
-        table = write_table(folder, rows)
+    with client_for(cluster, len(tasks)) as client:
+        write_definition(sweep, folder)
+        rows = [table_row(members[i], o, folder / "runs") for i, o in known.items()]
+        bar = _bar(sweep, len(sweep.members), len(known), progress)
+        try:
+            timings = _collect(tasks, client, members, rows, folder, bar)
+        finally:
+            bar.close()
+            table = write_table(folder, rows)
     reused = sum(1 for o in known.values() if o.get("reused"))
     return SweepResult(folder, table, len(tasks), reused, timings)
+
+
+def _collect(tasks, client, members, rows: list, folder: Path, bar) -> list:
+    """Run ``tasks``, appending each row as it completes; the table is rewritten every
+    TABLE_SECONDS. Returns the member timings (see :class:`SweepResult`)."""
+    timings: list[tuple[float, bool]] = []
+    pids: set[int] = set()
+    last = time.monotonic()
+    source = _serial(tasks) if client is None else _on_dask(client, tasks)
+    with contextlib.closing(source) as outcomes:
+        for task, outcome in outcomes:
+            rows.append(table_row(members[task["index"]], outcome, folder / "runs"))
+            if outcome.get("metrics") is not None and "pid" in outcome:
+                timings.append((outcome["task_s"], outcome["pid"] not in pids))
+                pids.add(outcome["pid"])
+            bar.update(1)
+            if time.monotonic() - last > TABLE_SECONDS:
+                write_table(folder, rows)
+                last = time.monotonic()
+    return timings
 
 
 def _bar(sweep: Sweep, total: int, done: int, enabled: bool):

@@ -96,6 +96,13 @@ def _log_axis(gs: list[summary.Group]) -> bool:
     return errors.size > 1 and errors.max() / errors.min() > 20
 
 
+def _categories(gs: list[summary.Group], by_grid: bool) -> dict:
+    """An x axis of categories in grid order, empty categories kept."""
+    names = [", ".join(v for _, v in g.point) if by_grid else g.base for g in gs]
+    return {"type": "category", "categoryorder": "array",
+            "categoryarray": [ps.text(v) for v in dict.fromkeys(names)]}
+
+
 def box_figure(gs: list[summary.Group], bases: list[str], figs: Figures) -> dict:
     """Max error per member, one box (with every point) per base and grid point."""
     by_grid = bool(gs and gs[0].point)
@@ -113,7 +120,7 @@ def box_figure(gs: list[summary.Group], bases: list[str], figs: Figures) -> dict
     spec = ps.figure(traces, xlabel=xlabel, ylabel="max |x − x_d| over the window [mm]",
                      log_y=_log_axis(gs), height=380)
     spec["layout"]["boxmode"] = "group"
-    spec["layout"]["xaxis"]["type"] = "category"
+    spec["layout"]["xaxis"].update(_categories(gs, by_grid))
     return figs.add("box", spec, "Maximum tracking error over the error window",
                     "One point per member that ended ok; the box spans the quartiles, the "
                     "line is the median. Diverged and failed members have no error over the "
@@ -154,7 +161,7 @@ def not_ok_figure(gs: list[summary.Group], bases: list[str], figs: Figures) -> d
                      ylabel="fraction diverged or failed", height=320)
     spec["layout"].update(barmode="group")
     spec["layout"]["yaxis"]["range"] = [0, 1.05]
-    spec["layout"]["xaxis"]["type"] = "category"
+    spec["layout"]["xaxis"].update(_categories(gs, by_grid))
     return figs.add("not-ok", spec, "Fraction that diverged or failed",
                     "Diverged: the run left the scenario's limits; failed: the FMU reported "
                     "an error (for instance a non-finite state) or the member's scenario was "

@@ -54,6 +54,17 @@ def summary(result, cluster) -> str:
     return "\n".join(lines)
 
 
+def grouped(folder, limit: int = 60) -> str:
+    """The outcome table per base and grid point (per base only for a large grid)."""
+    from cosim import sweep_summary
+
+    meta, table = sweep_summary.read_folder(folder)
+    gs = sweep_summary.groups(meta, table)
+    if len(gs) > limit:
+        gs = sweep_summary.groups(meta, table, by_grid=False)
+    return sweep_summary.text_table(gs)
+
+
 def run(args) -> int:
     from pathlib import Path
 
@@ -69,6 +80,7 @@ def run(args) -> int:
 
         write_report(result.folder)
     if not args.quiet:
+        print(grouped(result.folder))
         print(summary(result, cluster))
         print(f"table: {result.folder / 'results.parquet'} (and results.csv)")
         if not args.no_report:

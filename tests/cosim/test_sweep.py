@@ -242,6 +242,16 @@ def test_workers_and_scheduler_together_are_refused(tmp_path, capsys):
     assert "--workers: applies to the local cluster only" in capsys.readouterr().err
 
 
+def test_an_unreachable_scheduler_is_bad_input_and_nothing_is_written(tmp_path):
+    from cosim.sweep_cluster import ClusterError
+
+    sweep = sweeps.load(write(tmp_path, FAILING))
+    cluster = Cluster(scheduler="tcp://127.0.0.1:9", connect_timeout_s=1.0)
+    with pytest.raises(ClusterError, match="tcp://127.0.0.1:9: cannot connect"):
+        run_sweep(sweep, tmp_path / "out", cluster, progress=False)
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_folder_that_is_not_a_sweep_folder_is_refused(tmp_path, capsys):
     (tmp_path / "out").mkdir()
     (tmp_path / "out" / "notes.txt").write_text("mine")
