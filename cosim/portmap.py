@@ -240,7 +240,7 @@ def unit_problems(portmap: PortMap, info, signal: str) -> list[str]:
                             f"as {unit.exponents or 'dimensionless'}; {signal} needs "
                             f"{SI_UNITS[signal]}")
         elif not np.isclose(port.scale[i], unit.factor, rtol=1e-9, atol=0.0):
-            problems.append(f"{where}.scale: {port.scale[i]!r} for {name!r}, but {info.name} "
+            problems.append(f"{where}.scale: {float(port.scale[i])!r} for {name!r}, but {info.name} "
                             f"defines {unit.name!r} as {unit.factor!r} {SI_UNITS[signal]}; "
                             f"expected scale = {unit.factor!r}")
     return problems

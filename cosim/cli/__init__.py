@@ -15,7 +15,7 @@ import traceback
 from cosim.errors import RobocosimError
 
 #: Subcommand modules, in the order ``robocosim --help`` lists them.
-SUBCOMMANDS = ("run", "paper", "sweep", "scenarios", "scenario_show", "inspect_fmu",
+SUBCOMMANDS = ("run", "paper", "sweep", "scenarios", "scenario_show", "inspect_fmu", "check",
                "build_fmus", "report", "analyze", "design")
 
 

@@ -11,7 +11,7 @@ the run with an error instead of ending the host.
 from __future__ import annotations
 
 from cosim.errors import FmuOpenError
-from cosim.fmu.archive import FmuInfo, UnitInfo, VariableInfo, read_info, sha256_of
+from cosim.fmu.archive import FmuInfo, UnitInfo, VariableInfo, read_info, sha256_of, validate
 from cosim.fmu.logger import MessageLog
 
 INTERFACES = ("auto", "CoSimulation", "ModelExchange")
@@ -86,4 +86,4 @@ def __getattr__(name):
 
 
 __all__ = ["FmuInfo", "VariableInfo", "UnitInfo", "MessageLog", "CoSimPlant", "open_plant",
-           "read_info", "sha256_of", "choose_interface", "INTERFACES"]
+           "read_info", "sha256_of", "validate", "choose_interface", "INTERFACES"]

@@ -212,3 +212,11 @@ def extract(info: FmuInfo) -> Path:
 
 def remove(folder: Path) -> None:
     shutil.rmtree(folder, ignore_errors=True)
+
+
+def validate(info: FmuInfo) -> list[str]:
+    """fmpy's validation of the FMU (XML schema, variable names, model structure, start
+    values, units); the XML only, the binary is not loaded. Empty when nothing is wrong."""
+    from fmpy.validation import validate_fmu
+
+    return list(validate_fmu(str(info.path)))

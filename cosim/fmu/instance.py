@@ -9,6 +9,7 @@ instantiation, initialisation and ``step(t, h)`` for their interface.
 from __future__ import annotations
 
 import ctypes
+import os
 from abc import ABC, abstractmethod
 from typing import Mapping, Sequence
 
@@ -91,12 +92,13 @@ class PlantInstance(ABC):
         """Advance from communication point ``t`` by ``h`` (s), inputs held."""
 
     def _load(self, instance_name: str) -> None:
-        cls = self._fmpy_class()
+        cls, cwd = self._fmpy_class(), os.getcwd()
         try:
             self._fmu = cls(guid=self.info.guid, unzipDirectory=str(self._dir),
                             modelIdentifier=self.info.identifier(self.interface),
                             instanceName=instance_name)
         except Exception as exc:  # fmpy raises plain exceptions for a missing or bad binary
+            os.chdir(cwd)         # fmpy leaves the process in the binary's folder then
             raise FmuOpenError(f"cannot load its binary {self.info.binary(self.interface)!r} "
                                f"for this platform: {exc}", fmu=self.info.name) from None
 

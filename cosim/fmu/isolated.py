@@ -118,8 +118,8 @@ class Worker:
         at = f" at t={time:.6g} s" if time is not None else ""
         problem = self.log.recent_problems()
         exc = errors.FmuError(
-            f"{_how_it_ended(code)} during {what}{at}; it ran in a worker process "
-            f"(pid {self.process.pid}), so the run stops here with its data kept"
+            f"{_how_it_ended(code)} during {what}{at} (in its worker process, pid "
+            f"{self.process.pid}; this process is unaffected)"
             + (f"; the FMU last logged: {problem}" if problem else ""), fmu=self.fmu_name)
         exc.function, exc.time = what, time
         return exc
@@ -190,8 +190,9 @@ class IsolatedPlant:
     def bench(self, steps: int, h: float) -> dict:
         """``steps`` steps from the current time with the current ``u``, timed in the worker."""
         self.worker.control("inputs", self.u.tolist(), what="setting inputs", time=self.time)
-        result = self.worker.control("bench", steps, self.time, h, time=self.time,
-                                     what=self._step_what + " (timed run)")
+        result = self.worker.control("bench", steps, self.time, h, time=None,
+                                     what=f"{self._step_what}, in a timed run of {steps} steps "
+                                          f"from t={self.time:.6g} s")
         self.time += steps * h
         self.y[:] = result["y"]
         self._fresh = True

@@ -1,0 +1,68 @@
+"""Fixtures of the vendor-FMU tests: test FMUs built from tests/cosim/models once per session,
+and crafted broken archives.
+
+Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s) are the bundled
+plant with another config.h or model.c; they get fmus/Planar2R/variables.toml copied beside
+them here, in a temporary folder. Their C sources reach the plant's own files through the
+build's ``-I fmus/common`` (``#include "../Planar2R/model.c"``).
+"""
+
+from __future__ import annotations
+
+import shutil
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from fmus.build import PACKAGE_DIR, build_fmu
+
+MODELS_DIR = Path(__file__).resolve().parent / "models"
+VENDOR_PORTS = MODELS_DIR / "VendorArm" / "ports.toml"
+#: Test model -> the FMI version it is built for.
+MODELS = {"VendorArm": "3.0", "Planar2RME": "2.0", "ErrorAt1s": "2.0", "CrashAt05s": "2.0"}
+
+
+@pytest.fixture(scope="session")
+def test_fmus(tmp_path_factory) -> dict[str, Path]:
+    """Model name -> its FMU, built for this session."""
+    sources, out = tmp_path_factory.mktemp("test-models"), tmp_path_factory.mktemp("test-fmus")
+    fmus = {}
+    for name, version in MODELS.items():
+        folder = sources / name
+        shutil.copytree(MODELS_DIR / name, folder)
+        if not (folder / "variables.toml").exists():
+            shutil.copy(PACKAGE_DIR / "Planar2R" / "variables.toml", folder)
+        fmus[name] = build_fmu(folder, out, version)
+    return fmus
+
+
+def _rewrite(source: Path, target: Path, members: dict[str, bytes | None]) -> Path:
+    """A copy of the archive ``source`` with ``members`` replaced (None: removed) or added."""
+    with zipfile.ZipFile(source) as old, zipfile.ZipFile(target, "w") as new:
+        for item in old.infolist():
+            if item.filename not in members:
+                new.writestr(item, old.read(item.filename))
+        for name, data in members.items():
+            if data is not None:
+                new.writestr(name, data)
+    return target
+
+
+@pytest.fixture(scope="session")
+def broken_fmus(bundled_fmus, tmp_path_factory) -> dict[str, Path]:
+    """Crafted archives made from the bundled FMI 2.0 plant: ``truncated`` (its first half),
+    ``traversal`` (an extra entry ``../escaped.txt``), ``missing_variable`` (xd2 renamed in
+    its modelDescription.xml, so that the bundled port map names a variable it lacks)."""
+    good, out = Path(bundled_fmus["2.0"]), tmp_path_factory.mktemp("broken-fmus")
+    data = good.read_bytes()
+    truncated = out / "truncated.fmu"
+    truncated.write_bytes(data[: len(data) // 2])
+    traversal = _rewrite(good, out / "traversal.fmu", {"../escaped.txt": b"outside\n"})
+    with zipfile.ZipFile(good) as archive:
+        xml = archive.read("modelDescription.xml").decode()
+    assert xml.count('name="xd2"') == 1
+    missing = _rewrite(good, out / "missing_variable.fmu",
+                       {"modelDescription.xml": xml.replace('name="xd2"',
+                                                            'name="xd2_measured"').encode()})
+    return {"truncated": truncated, "traversal": traversal, "missing_variable": missing}
