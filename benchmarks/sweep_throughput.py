@@ -49,14 +49,11 @@ def serial(sweep, out: Path) -> dict:
 
 
 def local_cluster(sweep, out: Path, workers: int) -> dict:
-    """A fresh LocalCluster of ``workers`` processes: its start-up timed apart."""
-    from distributed import Client, LocalCluster
-
-    from cosim.sweep_cluster import Cluster
+    """The sweep's own LocalCluster of ``workers`` processes, its start-up timed apart."""
+    from cosim.sweep_cluster import Cluster, client_for
 
     t0 = time.perf_counter()
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+    with client_for(Cluster(workers=workers), len(sweep.members)) as client:
         client.wait_for_workers(workers)
         start = time.perf_counter() - t0
         fig = _timed_sweep(sweep, out, Cluster(client=client))

@@ -3,6 +3,11 @@
 FMUs are not thread-safe, so a local cluster has worker *processes* with one thread each;
 on an existing cluster start workers with ``--nthreads 1`` (``cosim.sweep_runner`` also runs
 one member at a time per process, whatever the thread count).
+
+A crash of an FMU's binary kills the worker process running it. The local cluster's scheduler
+therefore hands each worker one member at a time (``worker-saturation`` 1.0: no member waits
+in a worker's queue, where its death would take it down too) and gives a member whose worker
+died one more try (``allowed-failures`` 1); after that the member is a failed row.
 """
 
 from __future__ import annotations
@@ -14,6 +19,11 @@ from dataclasses import dataclass
 from typing import Any, Iterator
 
 from cosim.errors import RobocosimError
+
+
+#: Scheduler settings of the local cluster (see the module docstring).
+SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0,
+                    "distributed.scheduler.allowed-failures": 1}
 
 
 class ClusterError(RobocosimError, RuntimeError):
@@ -88,10 +98,13 @@ def client_for(cluster: Cluster, tasks: int) -> Iterator[Any]:
         with client:
             yield client
         return
+    import dask
+
     try:
-        local = LocalCluster(n_workers=cluster.local_workers(tasks), threads_per_worker=1,
-                             processes=True, dashboard_address=None,
-                             silence_logs=logging.ERROR)
+        with dask.config.set(SCHEDULER_CONFIG):
+            local = LocalCluster(n_workers=cluster.local_workers(tasks), threads_per_worker=1,
+                                 processes=True, dashboard_address=None,
+                                 silence_logs=logging.ERROR)
     except Exception as exc:  # noqa: BLE001 - whatever stops the cluster, say so
         raise ClusterError(f"could not start a local Dask cluster: {exc}") from None
     with local, Client(local) as client:

@@ -76,12 +76,27 @@ def run_member(task: dict) -> dict:
             metrics = master.run(sc, task["folder"], progress=False).metrics
             out = {"status": metrics["status"], "message": metrics.get("message"),
                    "metrics": metrics}
+            if task.get("report"):
+                out["message"] = _run_report(task["folder"], out["message"])
         except RobocosimError as exc:
             out = {"status": "failed", "message": str(exc), "metrics": None}
         except Exception as exc:  # noqa: BLE001 - a member's crash must not stop the sweep
             out = {"status": "failed", "message": f"{type(exc).__name__}: {exc}",
                    "metrics": None}
         return {**out, "task_s": time.perf_counter() - t0, "pid": os.getpid()}
+
+
+def _run_report(folder: str, message: str | None) -> str | None:
+    """Write the run's report.html; a report that cannot be written is said in the message
+    (the run itself stands)."""
+    try:
+        from reports import write_run_report
+
+        write_run_report(folder)
+    except Exception as exc:  # noqa: BLE001 - the run's result does not depend on its page
+        note = f"report.html not written: {type(exc).__name__}: {exc}"
+        return f"{message}; {note}" if message else note
+    return message
 
 
 def _finished(folder: Path, sc: scenarios.Scenario) -> dict | None:
@@ -96,7 +111,7 @@ def _finished(folder: Path, sc: scenarios.Scenario) -> dict | None:
     return metrics
 
 
-def _plan(sweep: Sweep, runs: Path):
+def _plan(sweep: Sweep, runs: Path, run_reports: bool = False):
     """Split the members into outcomes known now (invalid, or finished before) and tasks."""
     known, tasks, versions = {}, [], set()
     for m in sweep.members:
@@ -114,7 +129,7 @@ def _plan(sweep: Sweep, runs: Path):
         if sc.fmu_path() is None:
             versions.add(sc.plant["fmi_version"])
         tasks.append({"index": m.index, "base": m.base, "overrides": m.overrides,
-                      "folder": str(folder)})
+                      "folder": str(folder), "report": run_reports})
     return known, tasks, versions
 
 
@@ -195,6 +210,15 @@ def _serial(tasks):
         yield task, run_member(task)
 
 
+def _lost(exc: Exception) -> str:
+    name = type(exc).__name__
+    text = f"the Dask task failed: {name}: {exc}"
+    if name == "KilledWorker":
+        text += ("; the worker process died while running this member (a crash of the FMU's "
+                 "binary kills it: plant.isolate = true runs the FMU in a process of its own)")
+    return text
+
+
 def _on_dask(client, tasks):
     from distributed import as_completed
 
@@ -205,16 +229,16 @@ def _on_dask(client, tasks):
             try:
                 outcome = future.result()
             except Exception as exc:  # noqa: BLE001 - a lost worker fails its member only
-                outcome = {"status": "failed", "metrics": None,
-                           "message": f"the Dask task failed: {type(exc).__name__}: {exc}"}
+                outcome = {"status": "failed", "metrics": None, "message": _lost(exc)}
             yield by_key[future.key], outcome
     finally:
         client.cancel(futures)
 
 
 def run_sweep(sweep: Sweep, out: str | Path, cluster: Cluster = Cluster(), *,
-              progress: bool = True) -> SweepResult:
-    """Run every unfinished member of ``sweep`` into ``out`` and write the table.
+              progress: bool = True, run_reports: bool = False) -> SweepResult:
+    """Run every unfinished member of ``sweep`` into ``out`` and write the table; with
+    ``run_reports`` each member run now also gets its report.html (about 5 MB each).
 
     Raises only for bad input before anything is written (an unusable ``out``, a bundled FMU
     that cannot be built, a cluster that cannot be reached or started).
@@ -222,7 +246,7 @@ def run_sweep(sweep: Sweep, out: str | Path, cluster: Cluster = Cluster(), *,
     from fmus.build import ensure_bundled
 
     folder = check_folder(out)
-    known, tasks, versions = _plan(sweep, folder / "runs")
+    known, tasks, versions = _plan(sweep, folder / "runs", run_reports)
     for version in sorted(versions):      # build once here, before any worker needs it
         ensure_bundled(version)
     members = {m.index: m for m in sweep.members}

@@ -21,6 +21,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="worker processes of the local cluster (default: one per core; 0: "
                         "run in this process without Dask)")
     p.add_argument("--no-report", action="store_true", help="do not write OUT/report.html")
+    p.add_argument("--run-reports", action="store_true",
+                   help="also write each member's own report.html (about 5 MB each)")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     p.set_defaults(func=run)
     return p
@@ -74,7 +76,8 @@ def run(args) -> int:
     cluster = _cluster(args)
     definition = sweeps.load(args.sweep)
     out = Path(args.out) if args.out else Path("runs") / definition.name
-    result = run_sweep(definition, out, cluster, progress=not args.quiet)
+    result = run_sweep(definition, out, cluster, progress=not args.quiet,
+                       run_reports=args.run_reports)
     if not args.no_report:
         from reports.sweep_report import write_report
 

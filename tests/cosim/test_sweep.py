@@ -15,7 +15,7 @@ from cosim import scenario
 from cosim import sweep as sweeps
 from cosim.cli import main
 from cosim.runfolder import read_json, write_json
-from cosim.sweep_cluster import Cluster
+from cosim.sweep_cluster import Cluster, client_for
 from cosim.sweep_runner import run_sweep
 
 Q0 = [math.pi / 12, math.pi / 3]
@@ -59,10 +59,8 @@ def write(tmp_path, text, name="sweep.toml"):
 
 @pytest.fixture(scope="module")
 def client():
-    from distributed import Client, LocalCluster
-
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as c:
+    """The sweep's own 2-worker LocalCluster."""
+    with client_for(Cluster(workers=2), tasks=2) as c:
         yield c
 
 
@@ -150,6 +148,26 @@ def test_small_sweep_on_two_workers_keeps_a_failing_member_as_a_row(failing_run)
     assert len(pd.read_csv(result.folder / "results.csv")) == 8
 
 
+def test_a_member_whose_fmu_crashes_its_worker_is_a_failed_row(client, test_fmus, tmp_path):
+    crash = test_fmus["CrashAt05s"]
+    path = write(tmp_path, f"""base = "controller1"
+[set]
+duration = 1.0                     # the test FMU segfaults in its doStep at t = 0.5 s
+error_window = [0.5, 1.0]
+[grid]
+"plant.fmu" = ["bundled", "{crash}"]
+"law.K" = [20.0, 30.0]
+""")
+    result = run_sweep(sweeps.load(path), tmp_path / "out", Cluster(client=client),
+                       progress=False)
+    crashed = result.table["plant.fmu"] == str(crash)
+    assert list(result.table.loc[~crashed, "status"]) == ["ok", "ok"]
+    assert list(result.table.loc[crashed, "status"]) == ["failed", "failed"]
+    client.wait_for_workers(2, timeout=60)        # the nannies restart the dead workers
+    assert result.table.loc[crashed, "message"].str.contains(
+        "KilledWorker: .*the worker process died while running this member").all()
+
+
 def test_rerun_skips_finished_members_and_reruns_a_killed_one(failing_run, client, tmp_path):
     sweep, first = failing_run
     out = tmp_path / "out"
@@ -204,6 +222,18 @@ def test_cli_sweep_writes_table_and_report_and_exits_1_for_a_failed_member(tmp_p
     assert (tmp_path / "out" / "report.html").is_file()
     table = pd.read_csv(tmp_path / "out" / "results.csv")
     assert list(table.columns[:4]) == ["index", "member", "base", "law"]
+    assert "diverged  failed" in out.splitlines()[0]          # the grouped table's header
+    ran = [tmp_path / "out" / f for f in table["folder"].dropna()]
+    assert len(ran) == 2 and not any((f / "report.html").exists() for f in ran)
+
+
+def test_run_reports_gives_every_member_that_ran_its_report(tmp_path):
+    path = write(tmp_path, FAILING)
+    result = run_sweep(sweeps.load(path), tmp_path / "out", Cluster(workers=0),
+                       progress=False, run_reports=True)
+    ran = [result.folder / f for f in result.table["folder"].dropna()]
+    assert len(ran) == 2 and all((f / "report.html").is_file() for f in ran)
+    assert result.table["message"].str.contains("report.html not written").sum() == 0
 
 
 # -- bad sweep files -------------------------------------------------------------------------
