@@ -45,6 +45,7 @@ class Analysis:
     poles_discrete: np.ndarray            # complex, z-plane
     envelope: tuple[np.ndarray, np.ndarray] | None
     fails: list[str]
+    poles_mapped: np.ndarray | None = None   # exp(s h), where analyze wrote it
 
     def number(self, key: str) -> float | None:
         return self.data.get(key)
@@ -132,8 +133,12 @@ def check(data: Any) -> Analysis:
                                       and isinstance(companion.get("folder"), str)):
         _fail("companion", "null or an object with a 'folder' string", companion)
     _window(data)
+    for key in ("sampled_rate_per_s", "predicted_floor_max_m", "measured_floor_max_m"):
+        _optional_number(data, key)
+    mapped = _poles(data, "discretised_continuous") \
+        if "discretised_continuous" in (data.get("poles") or {}) else None
     return Analysis(data, _poles(data, "continuous"), _poles(data, "discrete"),
-                    _envelope(data), _fails(data))
+                    _envelope(data), _fails(data), mapped)
 
 
 def load(path: str | Path) -> Analysis:

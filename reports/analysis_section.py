@@ -47,10 +47,10 @@ def envelope_figure(run: RunData, err, figs: Figures) -> dict:
     if a.fit_window is not None:
         t0, t1 = a.fit_window
         shapes.append(ps.band(t0, t1, "rate fit window"))
-    for key, label, color in (("predicted_floor_m", "predicted floor", ps.COLORS[1]),
-                              ("measured_floor_m", "measured floor", ps.COLORS[2])):
+    for key, label, color, at in (("predicted_floor_m", "predicted floor", ps.COLORS[1], "end"),
+                                  ("measured_floor_m", "measured floor", ps.COLORS[2], "start")):
         if a.number(key):
-            shapes.append(ps.hline(1e3 * a.number(key), label, color))
+            shapes.append(ps.hline(1e3 * a.number(key), label, color, at))
     caption = ("Measured |x − x_d| (solid) against the linear certainty-equivalence "
                "prediction from this run's initial error (dashed); dashed horizontal lines "
                "are the predicted and measured steady floors.")
@@ -70,6 +70,10 @@ def poles_figure(a: analysis_file.Analysis, figs: Figures) -> dict:
                       xaxis="x2", yaxis="y2"),
               ps.markers(zd.real, zd.imag, "sampled poles z", ps.COLORS[3], xaxis="x2",
                          yaxis="y2")]
+    if a.poles_mapped is not None:
+        traces.append(ps.markers(a.poles_mapped.real, a.poles_mapped.imag,
+                                 "exp(s h) of the continuous poles", ps.COLORS[0],
+                                 "circle-open", xaxis="x2", yaxis="y2"))
     spec = ps.figure(traces, xlabel="Re s [1/s]", ylabel="Im s [1/s]", height=360)
     layout = spec["layout"]
     layout["xaxis"]["domain"] = [0.0, 0.44]
@@ -77,9 +81,14 @@ def poles_figure(a: analysis_file.Analysis, figs: Figures) -> dict:
                         "title": {"text": "Re z"}}
     layout["yaxis2"] = {**layout["yaxis"], "anchor": "x2", "scaleanchor": "x2",
                         "title": {"text": "Im z"}}
+    if zd.size:
+        reach = max(0.02, 1.25 * float(np.max(np.abs(zd - 1.0))))
+        layout["xaxis2"]["range"] = [1.0 - reach, 1.0 + 0.25 * reach]
+        layout["yaxis2"]["range"] = [-0.625 * reach, 0.625 * reach]
     return figs.add("fig-poles", spec, "Closed-loop poles",
                     "Left: the continuous-time loop (s-plane). Right: the same loop sampled "
-                    "with the run's step (z-plane); inside the unit circle is stable.")
+                    "with the run's step (z-plane), zoomed on z = 1 where short steps put the "
+                    "poles; the grey arc is the unit circle, inside it is stable.", wide=True)
 
 
 def pole_rows(a: analysis_file.Analysis) -> list[tuple]:
@@ -105,9 +114,19 @@ def compare_rows(a: analysis_file.Analysis) -> list[tuple]:
     pf, mf = a.number("predicted_floor_m"), a.number("measured_floor_m")
     window = a.fit_window
     fit = f" (fit over {window[0]:g}-{window[1]:g} s)" if window else ""
-    return [(f"decay rate of |Δx| [1/s]{fit}", number(pr), number(mr), _ratio(mr, pr)),
+    rows = [(f"decay rate of |Δx| [1/s]{fit}", number(pr), number(mr), _ratio(mr, pr)),
             ("steady error floor from sampling [mm]", millimetres(pf), millimetres(mf),
              _ratio(mf, pf))]
+    # optional fields analyze writes beyond the contract, shown when present
+    sr = a.number("sampled_rate_per_s")
+    if sr is not None:
+        rows.insert(1, ("decay rate, sampled loop [1/s]", number(sr), number(mr),
+                        _ratio(mr, sr)))
+    pmax, mmax = a.number("predicted_floor_max_m"), a.number("measured_floor_max_m")
+    if pmax is not None or mmax is not None:
+        rows.append(("peak steady error [mm]", millimetres(pmax), millimetres(mmax),
+                     _ratio(mmax, pmax)))
+    return rows
 
 
 def section(run: RunData, err, figs: Figures) -> dict | None:

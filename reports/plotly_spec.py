@@ -70,11 +70,12 @@ def vline(x: float, label: str, color: str = ALERT, at: str = "end") -> dict[str
                       "font": {"size": 10, "color": color}}}
 
 
-def hline(y: float, label: str, color: str = "#444") -> dict[str, Any]:
-    """A horizontal reference line (e.g. a claimed error level)."""
+def hline(y: float, label: str, color: str = "#444", at: str = "end") -> dict[str, Any]:
+    """A horizontal reference line (e.g. a claimed error level), labelled at its right end
+    ("end") or its left ("start")."""
     return {"type": "line", "xref": "paper", "yref": "y", "x0": 0, "x1": 1, "y0": y, "y1": y,
             "line": {"color": color, "width": 1, "dash": "dash"},
-            "label": {"text": text(label), "textposition": "end",
+            "label": {"text": text(label), "textposition": at,
                       "font": {"size": 10, "color": color}}}
 
 

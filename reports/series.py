@@ -98,7 +98,8 @@ def decimated(folder: Path, signals: Mapping[str, Derivation], columns: list[str
     columns : list of str
         The recorded columns the derivations use (``t`` is always read).
     max_points : int
-        Point budget per signal; two points (minimum and maximum) per bucket.
+        Point budget per signal: two points (minimum and maximum) per bucket, plus the first
+        and last row of each part (where a trace starts, and where a run stopped).
     """
     wanted = list(dict.fromkeys(["t", *columns]))
     size = max(1, math.ceil(row_count(folder) / max(1, max_points // 2)))
@@ -106,7 +107,8 @@ def decimated(folder: Path, signals: Mapping[str, Derivation], columns: list[str
     for part in iter_parts(folder, wanted):
         for name, derive in signals.items():
             y = np.asarray(derive(part), dtype=float)
-            rows = extreme_rows(y, size)
+            ends = np.array([0, y.size - 1])
+            rows = np.union1d(extreme_rows(y, size), ends[np.isfinite(y[ends])])
             pieces[name].append((part["t"][rows], y[rows]))
     return {name: (np.concatenate([p[0] for p in chunks]), np.concatenate([p[1] for p in chunks]))
             for name, chunks in pieces.items()}

@@ -130,7 +130,7 @@ RUN = r"""{% extends "base.html" %}
 {{ grid(analysis.compare_header, analysis.compare_rows, numeric=(1, 2, 3)) }}
 {% if analysis.design_rows %}<h3>Design used by the analysis</h3>{{ kv_table(analysis.design_rows) }}{% endif %}
 <h3>Poles (per task axis)</h3>
-{{ grid(analysis.pole_header, analysis.pole_rows, numeric=(1, 2, 3, 4)) }}
+{{ grid(analysis.pole_header, analysis.pole_rows, numeric=(1, 2, 3)) }}
 <h3>Where the linear picture does not hold</h3>
 {% if analysis.fails %}
 <ul class="fails">{% for sentence in analysis.fails %}<li>{{ sentence }}</li>{% endfor %}</ul>
