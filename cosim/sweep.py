@@ -30,12 +30,13 @@ is not sampling noise. A sweep has bases x grid points x samples members (1 grid
 A member's id is ``NNNN-hhhhhhhh``: its index and the first 8 hex digits of the SHA-256 of its
 base and overrides, so that a rerun of the same sweep finds its finished runs.
 
-Keys that may vary: any key of the resolved base scenario (``duration``, ``step``,
-``error_window``, ``initial.q``, ``limits.*``, ``plant.fmi_version``, ...), every gain of the
-base's law (``law.Gamma_d``, also optional ones such as ``law.projection``), every field of its
-trajectory kind, and ``plant.parameters.NAME`` for every parameter of the base's FMU. A bad
-sweep file (unknown key, malformed grid or distribution) raises :class:`SweepError` before
-anything runs; a value that makes one member's scenario invalid fails that member only.
+Keys that may be set or varied: any key of the resolved base scenario (``duration``, ``step``,
+``error_window``, ``initial.q``, ``limits.*``, ...), every ``plant`` key (``plant.fmi_version``,
+``plant.isolate``, ...), every gain of the base's law (``law.Gamma_d``, also optional ones such
+as ``law.projection``), every field of its trajectory kind, and ``plant.parameters.NAME`` for
+every parameter of the base's FMU. A bad sweep file (unknown key, malformed grid or
+distribution) raises :class:`SweepError` before anything runs; a value that makes one member's
+scenario invalid fails that member only.
 """
 
 from __future__ import annotations
@@ -146,7 +147,7 @@ def expand(raw: dict, source: str, base_dir: Path, text: str = "") -> Sweep:
     _no_repeats(fixed, grid, dists, fail)
     bases = [_load_base(ref, fixed, fail) for ref in refs]
     for ref, base in zip(refs, bases):
-        for key in (*grid, *dists):
+        for key in (*fixed, *grid, *dists):
             _check_key(base, key, ref, fail)
     members = _members(refs, bases, fixed, grid, seed, samples, dists, fail)
     return Sweep(name, description, source, text, tuple(grid), tuple(dists), seed,
@@ -254,6 +255,8 @@ def _check_key(base: scenarios.Scenario, key: str, ref: str, fail) -> None:
     head, rest = parts[0], parts[1:]
     if head == "plant" and len(rest) == 2 and rest[0] == "parameters":
         known = rest[1] in _fmu_parameters(base, fail)
+    elif head == "plant" and len(rest) == 1:
+        known = rest[0] in scenarios.PLANT_KEYS - {"parameters"}
     elif head == "law" and len(rest) == 1:
         known = rest[0] == "name" or rest[0] in base.law.gains
     elif head == "trajectory" and len(rest) == 1:

@@ -110,6 +110,12 @@ def test_member_ids_depend_on_the_overrides_only(tmp_path):
     assert [m.id for m in a.members][3:6] != [m.id for m in c.members][3:6]
 
 
+def test_plant_keys_the_base_leaves_at_their_defaults_may_vary(tmp_path):
+    sweep = sweeps.load(write(tmp_path, 'base = "controller1"\n[grid]\n'
+                                        '"plant.isolate" = [false, true]\n'))
+    assert [m.overrides["plant.isolate"] for m in sweep.members] == [False, True]
+
+
 def test_the_bundled_paper_sensitivity_sweep_is_the_issue_s():
     sweep = sweeps.load("paper_sensitivity")
     assert sweep.grid_keys == ("law.Gamma_d",)
@@ -246,6 +252,8 @@ def test_run_reports_gives_every_member_that_ran_its_report(tmp_path):
     (('"plant.parameters.tool_mass"', '"plant.parameters.tool_colour"'),
      "plant.parameters.tool_colour", "FMU parameter"),
     (('base = "controller1"', 'base = "no_such_law"'), "base", "no bundled scenario"),
+    (("[set]", "[set]\n\"plant.parameters.tool_colour\" = 1.0"),
+     "plant.parameters.tool_colour", "FMU parameter"),
     (('base = "controller1"', 'base = "controller1"\nbases = ["controller2"]'), "base",
      "exactly one"),
     (("[grid]", '[random]\nseed = 1\nsamples = 2\n"law.K" = {uniform = [40.0, 20.0]}\n'
