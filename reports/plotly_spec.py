@@ -61,12 +61,14 @@ def band(x0: float, x1: float, label: str | None = None) -> dict[str, Any]:
     return shape
 
 
-def vline(x: float, label: str, color: str = ALERT, at: str = "end") -> dict[str, Any]:
+def vline(x: float, label: str, color: str = ALERT, at: str = "end",
+          anchor: str = "auto") -> dict[str, Any]:
     """A vertical marker line (e.g. the divergence time), labelled at its top ("end") or its
-    bottom ("start")."""
+    bottom ("start"); ``anchor="right"`` puts the label left of the line."""
     return {"type": "line", "xref": "x", "yref": "paper", "x0": x, "x1": x, "y0": 0, "y1": 1,
             "line": {"color": color, "width": 1.5, "dash": "dot"},
             "label": {"text": text(label), "textposition": at, "textangle": 0,
+                      "xanchor": anchor,
                       "font": {"size": 10, "color": color}}}
 
 
@@ -87,7 +89,7 @@ def figure(traces: list[dict], *, xlabel: str, ylabel: str, log_y: bool = False,
         "height": height + 22 * rows, "margin": {"l": 64, "r": 16, "t": 24, "b": 44 + 22 * rows},
         "xaxis": {"title": {"text": text(xlabel), "standoff": 4}, "zeroline": False},
         "yaxis": {"title": {"text": text(ylabel)}, "type": "log" if log_y else "linear",
-                  "exponentformat": "power" if log_y else "none"},
+                  "exponentformat": "power", "automargin": True},
         "legend": {"orientation": "h", "y": -48 / (height - 68), "yanchor": "top", "x": 0},
         "hovermode": "closest", "shapes": shapes or [], "paper_bgcolor": "white",
         "plot_bgcolor": "white",

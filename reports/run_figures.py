@@ -50,15 +50,27 @@ def read(run: RunData) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return series.decimated(run.folder, sig, cols, MAX_POINTS)
 
 
+def recorded_end(run: RunData) -> float | None:
+    """Time of the last recorded row, from the metrics (None when unknown)."""
+    m = run.metrics or {}
+    if m.get("rows") is None or m.get("step_s") is None:
+        return None
+    return float(run.scenario.get("start_time", 0.0)) + (m["rows"] - 1) * m["step_s"]
+
+
 def marks(run: RunData, window: bool = True) -> list[dict]:
-    """Shapes every time plot of the run carries: error window, divergence time."""
+    """Shapes every time plot of the run carries: the error window (as far as the run got),
+    the time a run diverged or failed."""
     shapes = []
     m = run.metrics or {}
+    end = recorded_end(run)
     if window and m.get("error_window_s"):
         w0, w1 = m["error_window_s"]
-        shapes.append(ps.band(w0, w1, "error window"))
+        if end is None or end > w0:
+            shapes.append(ps.band(w0, w1 if end is None else min(w1, end), "error window"))
     if m.get("status") in ("diverged", "failed") and m.get("diverged_at_s") is not None:
-        shapes.append(ps.vline(m["diverged_at_s"], f"{m['status']} at {m['diverged_at_s']:.4g} s"))
+        shapes.append(ps.vline(m["diverged_at_s"], f"{m['status']} at {m['diverged_at_s']:.4g} s",
+                               at="start", anchor="right"))
     return shapes
 
 

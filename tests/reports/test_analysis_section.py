@@ -95,3 +95,31 @@ def test_analysis_check_names_the_bad_field(run_copy, changes, key):
     folder = run_copy("controller1")
     with pytest.raises(analysis_file.AnalysisFormatError, match=key.replace(".", r"\.")):
         analysis_file.check(analysis_for(folder, **changes))
+
+
+def test_optional_analysis_fields_are_shown_when_present(run_copy):
+    folder = run_copy("controller1")
+    data = analysis_for(folder, sampled_rate_per_s=2.9, predicted_floor_max_m=4e-4,
+                        measured_floor_max_m=6e-4)
+    data["poles"]["discretised_continuous"] = [[0.951, 0.0], [0.951, 0.0], [0.985, 0.019],
+                                               [0.985, -0.019]]
+    write(folder, data)
+    page = pages.read(write_run_report(folder))
+    assert "decay rate, sampled loop [1/s] 2.9 2.5 0.862" in page.text
+    assert "peak steady error [mm] 0.4 0.6 1.5" in page.text
+    re, _ = pages.trace(page.figures["fig-poles"], "exp(s h) of the continuous poles")
+    np.testing.assert_allclose(re, [0.951, 0.951, 0.985, 0.985], rtol=1e-6)
+
+
+def test_report_of_a_real_analysis_shows_its_envelope_and_companion(run_copy):
+    from cosim.analysis import analyze
+
+    folder = run_copy("estimated_inertia")
+    written = analyze(folder)
+    page = pages.read(write_run_report(folder))
+    _, env = pages.trace(page.figures["fig-envelope"], "linear prediction")
+    np.testing.assert_allclose(env, 1e3 * np.asarray(written["envelope"]["err_m"], float),
+                               rtol=1e-5)
+    pages.trace(page.figures["fig-envelope"], "|Δx| exact parameters, no adaptation (companion)")
+    for sentence in written["linear_picture_fails"]:
+        assert " ".join(sentence.split()) in page.text

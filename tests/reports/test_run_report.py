@@ -65,6 +65,10 @@ def test_diverged_run_is_reported_with_its_time_and_without_the_unapplied_comman
     assert f"Diverged at t = {metrics['diverged_at_s']:.4g} s" in page.text
     shapes = page.figures["fig-error"]["layout"]["shapes"]
     assert any(s["type"] == "line" and s["x0"] == metrics["diverged_at_s"] for s in shapes)
+    # the error window lies beyond where the run stopped: no band stretches the time axis
+    assert not [s for s in shapes if s["type"] == "rect"]
+    assert [s for s in pages.read(paper_suite / "controller1" / "report.html")
+            .figures["fig-error"]["layout"]["shapes"] if s["type"] == "rect"]
     _, tau = pages.trace(page.figures["fig-command"], "τ1")
     assert np.nanmax(np.abs(tau)) <= metrics["peak_abs_tau_Nm"] * (1 + 1e-6)
 
