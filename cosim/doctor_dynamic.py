@@ -2,8 +2,8 @@
 
 In order, in one worker (:class:`cosim.fmu.isolated.Worker`): instantiate and initialise;
 a few steps with zero input (zero in SI units, converted by the port map); free and
-instantiate again, in the same process, and get the same initial outputs; two identical
-runs give bit-identical outputs; the cost per step, timed in the worker (in-process cost)
+instantiate again from the same loaded binary, and get the same initial outputs; two runs,
+one instance after the other, give bit-identical outputs; the cost per step, timed in the worker (in-process cost)
 and through the worker (isolated cost); and no non-finite output anywhere. A crash ends the
 worker: the checks after it are skipped.
 """
@@ -132,20 +132,24 @@ def _zero_input(p: _Probe) -> Row:
 
 
 def _again(p: _Probe) -> Row:
-    p.open()
+    p.plant.restart()
+    p.plant.read()
     same = np.array_equal(p.plant.y, p.y0)
     if not same:
         worst = float(np.max(np.abs(p.plant.y - p.y0)))
         return Row(CHECKS[2], FAIL, f"the new instance starts elsewhere (outputs differ by up "
                                     f"to {worst:.3g}): the FMU keeps state between instances",
-                   "report it to the FMU's vendor; run one plant per process meanwhile")
-    return Row(CHECKS[2], PASS, "freed, instantiated and initialised again in the same "
-                                "process: the same initial outputs, bit for bit")
+                   "report it to the FMU's vendor (robocosim loads a fresh copy of the binary "
+                   "for every run, so its own runs are not affected; tools that reuse one "
+                   "loaded binary are)")
+    return Row(CHECKS[2], PASS, "freed, instantiated and initialised again from the same "
+                                "loaded binary: the same initial outputs, bit for bit")
 
 
 def _identical(p: _Probe, steps: int) -> Row:
     first = p.run(steps)
-    p.open()
+    p.plant.restart()
+    p.plant.read()
     second = p.run(steps)
     if not np.array_equal(first, second, equal_nan=True):
         k = int(np.argmax(np.any(first != second, axis=1)))
@@ -154,7 +158,8 @@ def _identical(p: _Probe, steps: int) -> Row:
                    "the FMU is not deterministic (uninitialised memory, global state or a "
                    "clock): report it to its vendor; results with it cannot be reproduced")
     return Row(CHECKS[3], PASS, f"two runs of {steps} steps ({steps * p.h:g} s) with zero "
-                                f"input: identical outputs, bit for bit")
+                                f"input, one instance after the other: identical outputs, bit "
+                                f"for bit")
 
 
 def _cost(p: _Probe, steps: int) -> Row:

@@ -20,6 +20,12 @@ A port map is a TOML file::
 Signals: ``tau`` and ``qd_cmd`` (inputs; a law uses the one of its command kind) and
 ``q``, ``qd``, ``x``, ``xd`` (outputs, all required). The bundled plant's map is
 ``cosim/portmaps/planar2r.toml``.
+
+:func:`check_against` checks a map against an FMU's description (no binary loaded): every
+mapped variable exists with the causality, type and variability of its role, and where the
+FMU defines a variable's unit (``<Unit><BaseUnit factor=.../>``) it has the signal's
+dimension and its factor is the map's ``scale``, so that degrees mapped with scale 1 are
+refused. A datum offset (an encoder zero) is the map's own ``offset``.
 """
 
 from __future__ import annotations
@@ -240,8 +246,8 @@ def unit_problems(portmap: PortMap, info, signal: str) -> list[str]:
                             f"as {unit.exponents or 'dimensionless'}; {signal} needs "
                             f"{SI_UNITS[signal]}")
         elif not np.isclose(port.scale[i], unit.factor, rtol=1e-9, atol=0.0):
-            problems.append(f"{where}.scale: {float(port.scale[i])!r} for {name!r}, but {info.name} "
-                            f"defines {unit.name!r} as {unit.factor!r} {SI_UNITS[signal]}; "
+            problems.append(f"{where}.scale: {float(port.scale[i])!r} for {name!r}, but "
+                            f"{info.name} defines {unit.name!r} as {unit.factor!r} {SI_UNITS[signal]}; "
                             f"expected scale = {unit.factor!r}")
     return problems
 

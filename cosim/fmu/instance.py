@@ -53,13 +53,38 @@ class PlantInstance(ABC):
         self.fmi3 = info.fmi_version.startswith("3")
         self.prefix = "fmi3" if self.fmi3 else "fmi2"
         self._fmu, self._fatal = None, False
+        self._ports, self._parameters = (tuple(inputs), tuple(outputs)), dict(parameters or {})
         self._dir = extract(info)
         try:
             self._load(instance_name)
-            self._open()
-            self._bind(inputs, outputs)
-            self._set_parameters(parameters or {}, start_time)
-            self._initialise(start_time)
+            self._start(start_time)
+        except BaseException:
+            self.close()
+            raise
+
+    def _start(self, start_time: float) -> None:
+        self._open()
+        self._bind(*self._ports)
+        self._set_parameters(self._parameters, start_time)
+        self._initialise(start_time)
+
+    def restart(self, start_time: float = 0.0) -> None:
+        """Free the instance and instantiate and initialise a new one from the same loaded
+        binary (as an importer running several experiments in one process does)."""
+        self._release_solver()
+        if self._fatal:
+            raise FmuError("returned FATAL before: no further call is allowed",
+                           fmu=self.info.name, function=f"{self.prefix}FreeInstance")
+        try:
+            self._fmu.terminate()
+        except FMICallException as exc:
+            raise self.fail(exc.function, exc.status, self.time) from None
+        # fmpy's freeInstance() also unloads the binary: call the FMI function alone
+        getattr(self._fmu, f"{self.prefix}FreeInstance")(self._fmu.component)
+        self._fmu.component = None
+        self.time = start_time
+        try:
+            self._start(start_time)
         except BaseException:
             self.close()
             raise

@@ -198,6 +198,13 @@ class IsolatedPlant:
         self._fresh = True
         return result
 
+    def restart(self, start_time: float = 0.0) -> None:
+        """Free the instance, instantiate and initialise a new one from the same binary."""
+        prefix = "fmi3" if self.info.fmi_version.startswith("3") else "fmi2"
+        self.worker.control("restart", start_time, time=start_time,
+                            what=f"{prefix}FreeInstance, {prefix}Instantiate or initialisation")
+        self.time, self._fresh = start_time, False
+
     def _stop(self) -> None:
         if self._own:
             self.worker.close()

@@ -6,8 +6,8 @@ message at a time, each a tag byte and a payload:
     parent -> worker                         worker -> parent
     S t h u...    write u, step, read        Y y...       the outputs
     R             read                       P <pickle>   a control command's result
-    C <pickle>    control: open, close,      E <pickle>   an error (class, text, fmu,
-                  bench, quit                              function, time)
+    C <pickle>    control: open, restart,    E <pickle>   an error (class, text, fmu,
+                  close, bench, quit                       function, time)
                                              L <text>     a line the FMU logged (any time)
 
 Log lines go out as the FMU logs them, so the parent has every line logged before a crash.
@@ -74,6 +74,10 @@ class Worker:
                                 spec["parameters"], start_time=spec["start_time"],
                                 log=self.log, interface=spec["interface"])
         return len(self.plant.u), len(self.plant.y)
+
+    def restart(self, start_time: float):
+        self.plant.restart(start_time)
+        return None
 
     def close(self):
         plant, self.plant = self.plant, None

@@ -124,18 +124,20 @@ def test_status_worse_than_warning_raises_and_fatal_allows_no_further_call(
     assert bool(freed) is frees            # after FATAL not even fmi2FreeInstance is called
 
 
-def test_discard_mid_run_ends_the_run_failed_with_the_data_kept(monkeypatch, reference, tmp_path):
+@pytest.mark.parametrize("status, label", [(2, "DISCARD"), (4, "FATAL")])
+def test_discard_or_fatal_mid_run_ends_the_run_failed_with_the_data_kept(
+        status, label, monkeypatch, reference, tmp_path):
     opened = slave.CoSimPlant._open
 
-    def open_then_discard_from_half_a_second(self):
+    def open_then_fail_from_half_a_second(self):
         opened(self)
-        self._do = _Statuses(self._do, 2, 0.5, self.log)
+        self._do = _Statuses(self._do, status, 0.5, self.log)
 
-    monkeypatch.setattr(slave.CoSimPlant, "_open", open_then_discard_from_half_a_second)
+    monkeypatch.setattr(slave.CoSimPlant, "_open", open_then_fail_from_half_a_second)
     result = api.run(api.load_scenario("controller1", SHORT), tmp_path / "run")
     assert result.status == "failed"
-    assert result.metrics["message"].startswith("Planar2R.fmu: fmi2DoStep: t=0.5 s: returned "
-                                                "DISCARD")
+    assert result.metrics["message"].startswith(f"Planar2R.fmu: fmi2DoStep: t=0.5 s: returned "
+                                                f"{label}")
     assert_rows_kept(result, reference, 101)
 
 

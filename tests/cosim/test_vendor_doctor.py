@@ -79,6 +79,14 @@ def test_fmu_that_segfaults_is_reported_and_the_checks_after_it_skipped(test_fmu
             "t=0.5 s") in rows["cost per step"].detail
 
 
+def test_fmu_with_state_shared_between_instances_fails_reinstantiation_and_repeatability(
+        test_fmus):
+    rows = diagnose(test_fmus["StatefulArm"], FAST)
+    assert failed(rows) == ["free and instantiate again", "identical runs"]
+    assert "the new instance starts elsewhere" in by_check(rows)["free and instantiate again"].detail
+    assert "differ from step 1 on" in by_check(rows)["identical runs"].detail
+
+
 @pytest.mark.parametrize("name, check, cause", [
     ("truncated", "archive", "not a readable zip archive"),
     ("traversal", "archive", "climbs out of the archive with '..'"),

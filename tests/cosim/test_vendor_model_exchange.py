@@ -76,3 +76,26 @@ def test_model_exchange_failure_inside_the_solver_is_raised_naming_the_function(
         with pytest.raises(FmuError, match=r"Planar2R.fmu: (fmi2SetContinuousStates|CVode)"):
             for k in range(20):
                 plant.step(k * 0.005, 0.005)
+
+
+@pytest.mark.parametrize("interface", ["CoSimulation", "ModelExchange"])
+def test_restart_from_the_same_binary_repeats_the_run_exactly(interface, bundled_fmus):
+    info = fmu.read_info(bundled_fmus["3.0"])
+    plant = fmu.open_plant(info, ["tau1", "tau2"], OUTPUTS, interface=interface)
+    runs = []
+    try:
+        for _ in range(2):
+            plant.read()
+            rows = [plant.y.copy()]
+            for k in range(50):
+                plant.u[:] = (np.sin(0.1 * k), -0.5)
+                plant.write()
+                plant.step(k * 0.005, 0.005)
+                plant.read()
+                rows.append(plant.y.copy())
+            runs.append(np.array(rows))
+            plant.restart(0.0)
+    finally:
+        plant.close()
+    assert np.ptp(runs[0][:, 0]) > 1e-4          # the arm moved
+    np.testing.assert_array_equal(runs[0], runs[1])
