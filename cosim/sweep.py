@@ -111,7 +111,7 @@ def bundled_names() -> list[str]:
 def locate(name_or_path: str | Path) -> Path:
     """A bundled sweep by name, or a file path."""
     path = Path(name_or_path)
-    if path.suffix == ".toml" or path.exists() or len(path.parts) > 1:
+    if path.suffix == ".toml" or path.is_file() or len(path.parts) > 1:
         if not path.is_file():
             raise SweepError(f"{path}: no such sweep file")
         return path.resolve()
@@ -181,7 +181,7 @@ def _base_refs(raw: dict, base_dir: Path, fail) -> list[str]:
     for ref in refs:
         path = Path(ref).expanduser()
         local = path if path.is_absolute() else base_dir / path
-        is_path = path.suffix == ".toml" or len(path.parts) > 1 or local.exists()
+        is_path = path.suffix == ".toml" or len(path.parts) > 1 or local.is_file()
         out.append(str(local.resolve()) if is_path else ref)
     return out
 

@@ -44,8 +44,9 @@ def summary(result, cluster) -> str:
     """What ran where, the status counts, and the worker start-up cost."""
     counts = result.counts()
     lines = [f"{len(result.table)} members: {counts['ok']} ok, {counts['diverged']} diverged, "
-             f"{counts['failed']} failed; {result.ran} run now on {cluster.describe()}, "
-             f"{result.reused} reused from an earlier run"]
+             f"{counts['failed']} failed; {result.ran} run now"
+             + (f" on {cluster.describe()}" if result.ran else "")
+             + f", {result.reused} reused from an earlier run"]
     cold = [s for s, first in result.task_s if first]
     warm = sorted(s for s, first in result.task_s if not first)
     if cold and warm:

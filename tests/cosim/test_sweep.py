@@ -116,6 +116,12 @@ def test_plant_keys_the_base_leaves_at_their_defaults_may_vary(tmp_path):
     assert [m.overrides["plant.isolate"] for m in sweep.members] == [False, True]
 
 
+def test_a_bundled_name_is_found_beside_a_folder_of_the_same_name(tmp_path, monkeypatch):
+    (tmp_path / "paper_sensitivity").mkdir()        # e.g. its own --out from an earlier run
+    monkeypatch.chdir(tmp_path)
+    assert sweeps.locate("paper_sensitivity") == sweeps.BUNDLED_DIR / "paper_sensitivity.toml"
+
+
 def test_the_bundled_paper_sensitivity_sweep_is_the_issue_s():
     sweep = sweeps.load("paper_sensitivity")
     assert sweep.grid_keys == ("law.Gamma_d",)
