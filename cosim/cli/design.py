@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import re
 import sys
 
 
@@ -14,14 +13,13 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "on the task-space double integrator (certainty equivalence, paper "
                     "Sec. IV), show its loop sampled at --step, and the constant gain "
                     "Controller I needs for the same rate (V1 bound).")
-    # values such as -10,-20 are numbers here, not options
-    p._negative_number_matcher = re.compile(r"^-\.?\d")
     goal = p.add_mutually_exclusive_group(required=True)
     goal.add_argument("--rate", type=float, metavar="GAMMA",
                       help="required decay rate of |dx| (1/s): alpha = GAMMA, "
                            "lambda_c = separation * GAMMA")
-    goal.add_argument("--poles", metavar="P1,P2",
-                      help="task-axis poles -alpha,-lambda_c (1/s), e.g. -10,-20")
+    goal.add_argument("--poles", nargs="+", metavar="P",
+                      help="task-axis poles -alpha and -lambda_c (1/s): --poles -10 -20 "
+                           "(or --poles=-10,-20)")
     p.add_argument("--separation", type=float, default=1.0,
                    help="lambda_c / alpha with --rate (default 1: the paper's choice)")
     p.add_argument("--step", type=float, default=0.005, metavar="H",
@@ -34,9 +32,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return p
 
 
-def _poles(text: str) -> list[float]:
+def _poles(items: list[str]) -> list[float]:
+    text = " ".join(items)
     try:
-        values = [float(v) for v in text.replace(" ", "").split(",") if v]
+        values = [float(v) for v in text.replace(",", " ").split()]
     except ValueError:
         raise ValueError(f"--poles: expected two numbers like -10,-20, got {text!r}") from None
     if len(values) != 2:

@@ -159,15 +159,15 @@ def test_design_cli_prints_the_papers_gains_for_a_rate(capsys):
 
 
 def test_design_cli_takes_poles_with_a_leading_minus(capsys):
-    assert main(["design", "--poles", "-10,-20"]) == 0
+    assert main(["design", "--poles", "-10", "-20"]) == 0
     assert "alpha = 10 1/s, lambda_c = 20 1/s" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("argv, message", [
     (["design", "--poles", "-10"], "error: --poles: expected two numbers"),
-    (["design", "--poles", "-1+2j,-1-2j"], "error: --poles: expected two numbers like"),
+    (["design", "--poles=-1+2j,-1-2j"], "error: --poles: expected two numbers like"),
     (["design", "--rate", "-3"], "error: --rate: expected a positive rate"),
-    (["design", "--poles", "-1,-2", "--separation", "2"], "--separation applies to --rate"),
+    (["design", "--poles=-1,-2", "--separation", "2"], "--separation applies to --rate"),
     (["design", "--rate", "10", "--sampled"], "give complex poles"),
 ])
 def test_design_cli_rejects_bad_input_with_one_error_line(capsys, argv, message):
@@ -178,7 +178,7 @@ def test_design_cli_rejects_bad_input_with_one_error_line(capsys, argv, message)
 
 def test_design_cli_refuses_rate_and_poles_together(capsys):
     with pytest.raises(SystemExit) as exc:
-        main(["design", "--rate", "10", "--poles", "-1,-2"])
+        main(["design", "--rate", "10", "--poles=-1,-2"])
     assert exc.value.code == 2
     assert "not allowed with argument" in capsys.readouterr().err
 
