@@ -54,6 +54,8 @@ class Claim:
     measured: str
     verdict: str
     why: str
+    kind: str = ""                 # level, accuracy, inertia or torque
+    laws: tuple[str, ...] = ()     # the laws whose runs it compares (subject first)
 
     @property
     def css(self) -> str:
@@ -170,20 +172,26 @@ def torque_claim(runs: Runs, text: str) -> Claim:
     return Claim(text, measure, measured, _both([peak, rms]), why)
 
 
+def _tag(claim: Claim, kind: str, *laws: str) -> Claim:
+    claim.kind, claim.laws = kind, laws
+    return claim
+
+
 def assess(runs: Runs, measures: Callable[[str], ErrorMeasures]) -> list[Claim]:
     """Every claim, in the paper's order; ``runs`` maps law name -> (run name, metrics)."""
     return [
-        level_claim(runs, C1, "Controller I: tracking error about 1.5 mm after t = 6 s "
-                              "(Fig. 1)."),
-        level_claim(runs, TJ, "Adaptive transpose-Jacobian baseline: about 6 mm after "
-                              "t = 6 s (Fig. 5)."),
-        accuracy_claim(runs, C1, TJ, "Controller I tracks better than the baseline after "
-                                     "t = 6 s.", comparable=False),
-        accuracy_claim(runs, C2, TJ, "Controller II (α = 1.5): accuracy after t = 6 s "
-                                     "comparable to the baseline's (Figs. 3, 5).",
-                       comparable=True),
-        inertia_claim(runs, measures, "Estimated-inertia feedback: the errors converge faster "
-                                      "and more uniformly than under Controller I (Figs. 7, 1)."),
-        torque_claim(runs, "Controller I uses the joint torques more adequately than the "
-                           "baseline (Figs. 2, 6)."),
+        _tag(level_claim(runs, C1, "Controller I: tracking error about 1.5 mm after t = 6 s "
+                                   "(Fig. 1)."), "level", C1),
+        _tag(level_claim(runs, TJ, "Adaptive transpose-Jacobian baseline: about 6 mm after "
+                                   "t = 6 s (Fig. 5)."), "level", TJ),
+        _tag(accuracy_claim(runs, C1, TJ, "Controller I tracks better than the baseline after "
+                                          "t = 6 s.", comparable=False), "accuracy", C1, TJ),
+        _tag(accuracy_claim(runs, C2, TJ, "Controller II (α = 1.5): accuracy after t = 6 s "
+                                          "comparable to the baseline's (Figs. 3, 5).",
+                            comparable=True), "accuracy", C2, TJ),
+        _tag(inertia_claim(runs, measures, "Estimated-inertia feedback: the errors converge "
+                                           "faster and more uniformly than under Controller I "
+                                           "(Figs. 7, 1)."), "inertia", EI, C1),
+        _tag(torque_claim(runs, "Controller I uses the joint torques more adequately than the "
+                                "baseline (Figs. 2, 6)."), "torque", C1, TJ),
     ]

@@ -133,9 +133,9 @@ def estimate_figure(run: RunData, data, figs: Figures, kind: str) -> dict | None
                f"colour)." if true else f"Estimated {what} parameters; the plant's true "
                f"values are not known to robocosim for this FMU.")
     unit = "[m]" if kind == "k" else "[model units]"
-    return figs.add(f"fig-ahat-{kind}", ps.figure(traces, xlabel="t [s]", ylabel=f"â_{kind} {unit}",
-                                                 shapes=shapes),
-                    f"{what.capitalize()} parameter estimates â_{kind}", caption)
+    spec = ps.figure(traces, xlabel="t [s]", ylabel=f"â_{kind} {unit}", shapes=shapes)
+    return figs.add(f"fig-ahat-{kind}", spec, f"{what.capitalize()} parameter estimates â_{kind}",
+                    caption)
 
 
 def diagnostic_figures(run: RunData, data, figs: Figures) -> list[dict]:

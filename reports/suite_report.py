@@ -165,6 +165,25 @@ def linear_rows(runs: list[RunData]) -> list[tuple]:
             for r in runs if (a := r.analysis) is not None]
 
 
+#: The figures of the index that hold the evidence for each kind of claim.
+EVIDENCE = {"level": (("fig-all-errors", "error of every law"),),
+            "accuracy": (("fig-all-errors", "error of every law"),),
+            "inertia": (("fig-convergence", "convergence"), ("fig-axes", "uniformity")),
+            "torque": (("fig-torque", "torque"),)}
+
+
+def evidence_links(claim, by_law: dict, figs: Figures):
+    """Links to the figures and the run reports a claim's verdict rests on."""
+    from markupsafe import Markup
+
+    links = [Markup('<a href="#{}">{}</a>').format(fig, label)
+             for fig, label in EVIDENCE.get(claim.kind, ()) if fig in figs.specs]
+    links += [Markup('<a href="{}">{} report</a>').format(
+        f"{quote(by_law[law].folder.name)}/{RUN_REPORT}", by_law[law].name)
+        for law in claim.laws if law in by_law]
+    return Markup(", ").join(links) if links else "-"
+
+
 def _pick(runs: list[RunData]) -> tuple[dict[str, RunData], list[str]]:
     """Law name -> the run the claims use (the one named after the law if several)."""
     by_law, notes = {}, []
@@ -215,13 +234,16 @@ def write_suite_report(folder: str | Path, runs: list[Path] | None = None, *,
     errors = {r.name: error_norm(r) for r in loaded}
     figs = Figures()
     overview = [overview_figure(loaded, errors, figs)]
-    evidence = [f for f in (convergence_figure(by_law, errors, measure, figs),
-                            components_figure(by_law, figs), torque_figure(by_law, figs)) if f]
+    evidence_figs = [f for f in (convergence_figure(by_law, errors, measure, figs),
+                                 components_figure(by_law, figs), torque_figure(by_law, figs))
+                     if f]
     warnings = notes + [f"{r.name}: {w}" for r in loaded for w in r.warnings]
+    links = [evidence_links(c, by_law, figs) for c in claims]
     return page.render(
         "suite.html", folder / FILE_NAME, title=f"{folder.name}: robocosim suite report",
         figures=figs, suite=True, heading=heading(loaded, folder.name), folder=str(folder),
-        intro=intro(loaded), summary=summary(claims), laws=law_notes(loaded), warnings=warnings, claims=claims, run_header=RUN_HEADER,
+        intro=intro(loaded), summary=summary(claims), laws=law_notes(loaded), warnings=warnings,
+        claims=list(zip(claims, links)), run_header=RUN_HEADER,
         run_rows=run_rows(loaded), run_note=run_note(loaded), linear_header=LINEAR_HEADER,
-        linear_rows=linear_rows(loaded), overview=overview, evidence=evidence,
+        linear_rows=linear_rows(loaded), overview=overview, evidence=evidence_figs,
         rules=paper_claims.RULES)

@@ -159,9 +159,9 @@ SUITE = r"""{% extends "base.html" %}
 <nav class="toc"><a href="#claims">Claims against measurements</a><a href="#runs">Runs</a><a href="#errors">Errors of every law</a><a href="#evidence">Evidence</a><a href="#rules">Verdict rules</a></nav>
 <h2 id="claims">The paper's claims against what was measured</h2>
 <table>
-<tr><th>claim (paper, Sec. V)</th><th>measure</th><th>measured</th><th>verdict</th></tr>
-{% for claim in claims %}
-<tr><td>{{ claim.text }}</td><td>{{ claim.measure }}</td><td>{{ claim.measured }}</td><td><span class="verdict {{ claim.css }}">{{ claim.verdict }}</span><br>{{ claim.why }}</td></tr>
+<tr><th>claim (paper, Sec. V)</th><th>measure</th><th>measured</th><th>verdict</th><th>evidence</th></tr>
+{% for claim, links in claims %}
+<tr><td>{{ claim.text }}</td><td>{{ claim.measure }}</td><td>{{ claim.measured }}</td><td><span class="verdict {{ claim.css }}">{{ claim.verdict }}</span><br>{{ claim.why }}</td><td>{{ links }}</td></tr>
 {% endfor %}
 </table>
 <h2 id="runs">Runs</h2>

@@ -171,7 +171,10 @@ class Browser:
         return value
 
     def screenshot(self, out: Path) -> Path:
-        """A PNG of the viewport, written to ``out``."""
-        data = self.call("Page.captureScreenshot", session=True, format="png")["data"]
+        """A PNG of the whole page (not only the viewport), written to ``out``."""
+        size = self.call("Page.getLayoutMetrics", session=True)["cssContentSize"]
+        clip = {"x": 0, "y": 0, "width": size["width"], "height": size["height"], "scale": 1}
+        data = self.call("Page.captureScreenshot", session=True, format="png", clip=clip,
+                         captureBeyondViewport=True)["data"]
         Path(out).write_bytes(base64.b64decode(data))
         return Path(out)

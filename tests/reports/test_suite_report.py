@@ -18,13 +18,28 @@ from tests.reports import pages
 NAMES = api.PAPER_SCENARIOS
 
 
+def run_table_order(page) -> list[str]:
+    """Run names in the order the runs table lists them."""
+    table = page.text.split("min |det Ĵ| [m²]")[1].split("Errors (max, RMS)")[0]
+    found = {name: table.find(f" {name} ") for name in NAMES if f" {name} " in table}
+    return sorted(found, key=found.get)
+
+
 def test_paper_leaves_an_index_and_a_report_per_run(paper_suite):
     assert (paper_suite / "index.html").is_file()
     page = pages.read(paper_suite / "index.html")
-    links = [v for tag, attr, v in page.references if tag == "a" and attr == "href"
-             and not v.startswith("#")]
-    assert links == [f"{name}/report.html" for name in NAMES]
+    links = {v for tag, attr, v in page.references if tag == "a" and attr == "href"
+             and not v.startswith("#")}
+    assert links == {f"{name}/report.html" for name in NAMES}
     assert all((paper_suite / link).is_file() for link in links)
+    assert run_table_order(page) == list(NAMES)
+
+
+def test_every_claim_links_to_figures_on_the_page(paper_suite):
+    page = pages.read(paper_suite / "index.html")
+    anchors = {v[1:] for tag, attr, v in page.references if tag == "a" and v.startswith("#fig")}
+    assert {"fig-all-errors", "fig-convergence", "fig-axes", "fig-torque"} <= anchors
+    assert anchors <= set(page.ids)
 
 
 def test_index_puts_every_law_on_one_log_error_plot(paper_suite):
@@ -74,8 +89,8 @@ def test_suite_order_follows_summary_and_missing_reports_are_written(paper_suite
     (suite / "controller1" / "report.html").unlink()
     page = pages.read(write_suite_report(suite))
     assert (suite / "controller1" / "report.html").is_file()
-    links = [v for tag, a, v in page.references if tag == "a" and not v.startswith("#")]
-    assert links == ["controller1/report.html", "transpose_jacobian/report.html"]
+    table = page.text.split("min |det Ĵ| [m²]")[1]
+    assert table.find(" controller1 ") < table.find(" transpose_jacobian ")
     assert "The suite has no controller2 run." in page.text
 
 
