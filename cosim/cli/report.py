@@ -9,9 +9,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="rebuild the HTML report of a run or a suite folder",
                        description="Write RUN_DIR/report.html from a run folder, or "
                                    "SUITE_DIR/index.html (and any missing run report) from a "
-                                   "folder of runs such as `robocosim paper` leaves. Nothing "
-                                   "is rerun.")
-    p.add_argument("folder", metavar="RUN_DIR|SUITE_DIR", help="a run folder or a suite folder")
+                                   "folder of runs such as `robocosim paper` leaves (a sweep "
+                                   "folder gets its sweep report). Nothing is rerun.")
+    p.add_argument("folder", metavar="RUN_DIR|SUITE_DIR",
+                   help="a run folder, a suite folder or a sweep folder")
     p.add_argument("--all", dest="rebuild_runs", action="store_true",
                    help="for a suite, also rewrite every run's report.html")
     p.set_defaults(func=run)

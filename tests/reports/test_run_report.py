@@ -136,3 +136,19 @@ def test_run_report_keeps_manifest_strings_as_text(run_copy):
     page = pages.read(write_run_report(folder))
     assert "img" not in page.tags
     assert 'Vendor arm <img src=x onerror="alert(2)">' in page.text
+
+
+def test_report_cli_names_what_it_expected_for_a_missing_path(tmp_path, capsys):
+    from cosim.cli import main
+
+    assert main(["report", str(tmp_path / "nowhere")]) == 2
+    assert "no such folder (expected a run, suite or sweep folder)" in capsys.readouterr().err
+
+
+def test_report_of_a_sweep_folder_goes_to_the_sweep_report(tmp_path, monkeypatch):
+    from reports import sweep_report, write_report
+
+    (tmp_path / "sweep.json").write_text("{}", encoding="utf-8")
+    seen = []
+    monkeypatch.setattr(sweep_report, "write_report", lambda path: seen.append(path) or path)
+    assert write_report(tmp_path) == tmp_path and seen == [tmp_path]
