@@ -99,6 +99,27 @@ def test_a_key_draws_the_same_values_whatever_other_keys_are_varied(tmp_path):
         [m.varied["initial.q"] for m in one.members]
 
 
+def test_each_distribution_draws_within_its_support(tmp_path):
+    path = write(tmp_path, f"""base = "controller1"
+[random]
+seed = 5
+samples = 400
+"law.K" = {{normal = [30.0, 2.0]}}
+"plant.fmi_version" = {{choice = ["2.0", "3.0"]}}
+"initial.ahat_k" = {{around = [4.0, 5.0, 2.0], plus_minus = [0.5, 0.0, 1.0]}}
+"law.Gamma_k" = {{log_uniform = [100.0, 10000.0]}}
+""")
+    members = sweeps.load(path).members
+    k = np.array([m.varied["law.K"] for m in members])
+    assert abs(k.mean() - 30.0) < 0.5 and 1.7 < k.std() < 2.3
+    assert {m.varied["plant.fmi_version"] for m in members} == {"2.0", "3.0"}
+    ahat = np.array([m.varied["initial.ahat_k"] for m in members])
+    assert np.all(np.abs(ahat - [4.0, 5.0, 2.0]) <= [0.5, 0.0, 1.0])
+    assert ahat[:, 2].min() < 1.1 and ahat[:, 2].max() > 2.9
+    gamma = np.log10([m.varied["law.Gamma_k"] for m in members])
+    assert gamma.min() >= 2.0 and gamma.max() <= 4.0 and abs(np.median(gamma) - 3.0) < 0.15
+
+
 def test_member_ids_depend_on_the_overrides_only(tmp_path):
     a = sweeps.load(write(tmp_path, RANDOM))
     b = sweeps.load(write(tmp_path, RANDOM.replace('name = "random"', 'name = "renamed"'),
