@@ -20,13 +20,15 @@ import numpy as np
 from controller._jit import jit
 from controller.laws import law_step
 
-#: Record status codes: the law's (0 ok, 1 non-finite, 2 near-singular J_hat) and these.
-#: EXPLODED: |x - x_d|, some |qd_i| or some |u_i| beyond the scenario's [limits]; such a
-#: command is never sent to the plant.
-EXPLODED, NONFINITE_OUTPUT = 3, 4
+#: Record status codes: the law's (0 ok, 1 non-finite, 2 near-singular J_hat) and these,
+#: one per divergence limit of the scenario's [limits]. A command that fails any check is
+#: never sent to the plant.
+TASK_ERROR_LIMIT, NONFINITE_OUTPUT, JOINT_SPEED_LIMIT, COMMAND_LIMIT = 3, 4, 5, 6
 STATUS_NAMES = {0: "ok", 1: "non-finite command or estimate", 2: "near-singular J_hat",
-                EXPLODED: "state beyond the divergence limits",
-                NONFINITE_OUTPUT: "non-finite plant output"}
+                TASK_ERROR_LIMIT: "|x - x_d| beyond limits.max_task_error_m",
+                NONFINITE_OUTPUT: "non-finite plant output",
+                JOINT_SPEED_LIMIT: "a joint speed beyond limits.max_joint_speed_rad_s",
+                COMMAND_LIMIT: "a command beyond limits.max_abs_command"}
 
 
 class Layout(NamedTuple):
@@ -88,14 +90,17 @@ def cycle(params, conv, theta, theta_next, y_raw, u_raw, rec, row, h):
     else:
         u[:] = np.nan
         diag[:] = np.nan
+        diag[3 * n + 1] = 0.0  # "projected" is an integer column
     if status == 0:
         err = 0.0
         for i in range(n):
             err += diag[i] * diag[i]
-            if abs(y[n + i]) > max_speed or abs(u[i]) > max_u:
-                status = EXPLODED
+            if abs(y[n + i]) > max_speed:
+                status = JOINT_SPEED_LIMIT
+            elif abs(u[i]) > max_u and status == 0:
+                status = COMMAND_LIMIT
         if np.sqrt(err) > max_err:
-            status = EXPLODED
+            status = TASK_ERROR_LIMIT
     out[c.status] = status
     if status == 0:
         for i in range(n):

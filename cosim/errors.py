@@ -18,6 +18,10 @@ class ScenarioError(RobocosimError, ValueError):
     """A scenario (file, key or value) is malformed; the message names file and key."""
 
 
+class SweepError(ScenarioError):
+    """A sweep file is malformed; the message names the file and the key."""
+
+
 class PortMapError(RobocosimError, ValueError):
     """A port map does not fit the FMU it is applied to."""
 
@@ -56,6 +60,10 @@ class FmuOpenError(FmuError):
 
 class BuildError(RobocosimError, RuntimeError):
     """The bundled FMUs could not be compiled (missing compiler, compiler error)."""
+
+
+class ClusterError(RobocosimError, RuntimeError):
+    """The Dask cluster could not be started or reached."""
 
 
 class RunFolderError(RobocosimError, ValueError):

@@ -53,7 +53,7 @@ import numpy as np
 
 from controller import laws, robots, trajectories
 from cosim.errors import ScenarioError
-from cosim.tomlio import dumps_toml, load_toml, loads_toml, parse_value
+from cosim.tomlio import dumps_toml, load_toml, loads_toml, locate_toml, parse_value
 
 BUNDLED_DIR = Path(__file__).resolve().parent / "scenarios"
 TOP_KEYS = {"name", "description", "robot", "duration", "step", "start_time", "error_window",
@@ -133,16 +133,7 @@ def bundled_names() -> list[str]:
 
 def locate(name_or_path: str | Path) -> Path:
     """A bundled scenario by name, or a file path."""
-    path = Path(name_or_path)
-    if path.suffix == ".toml" or path.exists() or len(path.parts) > 1:
-        if not path.is_file():
-            raise ScenarioError(f"{path}: no such scenario file")
-        return path.resolve()
-    bundled = BUNDLED_DIR / f"{name_or_path}.toml"
-    if not bundled.is_file():
-        raise ScenarioError(f"no bundled scenario {str(name_or_path)!r} and no such file; "
-                            f"bundled: {', '.join(bundled_names())}")
-    return bundled
+    return locate_toml(name_or_path, BUNDLED_DIR, "scenario", ScenarioError)
 
 
 def load(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:

@@ -51,15 +51,11 @@ from typing import Any
 
 from cosim import scenario as scenarios
 from cosim import sweep_random
-from cosim.errors import ScenarioError
-from cosim.tomlio import load_toml
+from cosim.errors import ScenarioError, SweepError
+from cosim.tomlio import load_toml, locate_toml
 
 BUNDLED_DIR = Path(__file__).resolve().parent / "sweeps"
 TOP_KEYS = {"name", "description", "base", "bases", "set", "grid", "random"}
-
-
-class SweepError(ScenarioError):
-    """A sweep file is malformed; the message names the file and the key."""
 
 
 @dataclass(frozen=True)
@@ -110,16 +106,7 @@ def bundled_names() -> list[str]:
 
 def locate(name_or_path: str | Path) -> Path:
     """A bundled sweep by name, or a file path."""
-    path = Path(name_or_path)
-    if path.suffix == ".toml" or path.is_file() or len(path.parts) > 1:
-        if not path.is_file():
-            raise SweepError(f"{path}: no such sweep file")
-        return path.resolve()
-    bundled = BUNDLED_DIR / f"{name_or_path}.toml"
-    if not bundled.is_file():
-        raise SweepError(f"no bundled sweep {str(name_or_path)!r} and no such file; "
-                         f"bundled: {', '.join(bundled_names()) or 'none'}")
-    return bundled
+    return locate_toml(name_or_path, BUNDLED_DIR, "sweep", SweepError)
 
 
 def load(name_or_path: str | Path) -> Sweep:

@@ -18,16 +18,12 @@ import os
 from dataclasses import dataclass
 from typing import Any, Iterator
 
-from cosim.errors import RobocosimError
+from cosim.errors import ClusterError
 
 
 #: Scheduler settings of the local cluster (see the module docstring).
 SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0,
                     "distributed.scheduler.allowed-failures": 1}
-
-
-class ClusterError(RobocosimError, RuntimeError):
-    """The Dask cluster could not be started or reached."""
 
 
 @dataclass(frozen=True)

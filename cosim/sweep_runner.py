@@ -29,7 +29,8 @@ from pathlib import Path
 from cosim import runfolder
 from cosim import scenario as scenarios
 from cosim.errors import RobocosimError, RunFolderError
-from cosim.sweep import Member, Sweep, SweepError
+from cosim.errors import SweepError
+from cosim.sweep import Member, Sweep
 from cosim.sweep_cluster import Cluster, client_for
 
 MARKER = "sweep.json"

@@ -32,6 +32,26 @@ def loads_toml(text: str, source: str, error: type[Exception]) -> dict[str, Any]
         raise error(f"{source}: not valid TOML: {exc}") from None
 
 
+def locate_toml(name_or_path: str | Path, folder: Path, kind: str,
+                error: type[Exception]) -> Path:
+    """A bundled ``kind`` ("scenario", "sweep") by name from ``folder``, or a TOML file.
+
+    A bare name (no suffix, no folder part, no such file here) is a bundled one; anything
+    else is a path, which must be a file.
+    """
+    path = Path(name_or_path)
+    if path.suffix == ".toml" or path.is_file() or len(path.parts) > 1:
+        if not path.is_file():
+            raise error(f"{path}: no such {kind} file")
+        return path.resolve()
+    bundled = folder / f"{name_or_path}.toml"
+    if not bundled.is_file():
+        names = sorted(p.stem for p in folder.glob("*.toml"))
+        raise error(f"no bundled {kind} {str(name_or_path)!r} and no such file; "
+                    f"bundled: {', '.join(names) or 'none'}")
+    return bundled
+
+
 def parse_value(text: str) -> Any:
     """A command-line value: TOML syntax (``30``, ``[1, 2]``, ``true``, ``"x"``), else the
     bare string."""

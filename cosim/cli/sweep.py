@@ -29,7 +29,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def _cluster(args):
-    from cosim.sweep import SweepError
+    from cosim.errors import SweepError
     from cosim.sweep_cluster import Cluster
 
     if args.workers is not None and args.scheduler:

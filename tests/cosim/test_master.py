@@ -101,7 +101,8 @@ def test_a_diverging_run_ends_with_status_time_and_data(tmp_path):
     df = result.timeseries()
     assert len(df) == m["rows"] == round(m["diverged_at_s"] / 0.005) + 1
     assert m["max_err_m"] is None  # the error window was never reached
-    assert m["message"] in ("state beyond the divergence limits", "near-singular J_hat",
+    assert m["message"] in ("a command beyond limits.max_abs_command", "near-singular J_hat",
+                            "a joint speed beyond limits.max_joint_speed_rad_s",
                             "non-finite command or estimate")
 
 
@@ -109,7 +110,7 @@ def test_divergence_limits_come_from_the_scenario(tmp_path):
     sc = api.load_scenario("controller1", {"limits.max_task_error_m": 0.05})
     m = api.run(sc, tmp_path / "run").metrics
     assert m["status"] == "diverged"
-    assert m["message"] == "state beyond the divergence limits"
+    assert m["message"] == "|x - x_d| beyond limits.max_task_error_m"
     # the initial error is 0.06 m: the very first sample is beyond a 0.05 m limit
     assert m["diverged_at_s"] == 0.0
 
@@ -159,6 +160,7 @@ def test_a_runaway_command_is_a_divergence_not_sent_to_the_plant(tmp_path):
     assert m["status"] == "diverged", m["message"]
     df = result.timeseries()
     last = df.iloc[-1]
-    assert last["status"] == 3 and max(abs(last["tau1"]), abs(last["tau2"])) > 1e6
+    assert m["message"] == "a command beyond limits.max_abs_command"
+    assert last["status"] == 6 and max(abs(last["tau1"]), abs(last["tau2"])) > 1e6
     assert max(abs(last["qd1"]), abs(last["qd2"])) < 1000.0   # the speed limit did not act
     assert (df[["tau1", "tau2"]].iloc[:-1].abs() <= 1e6).all().all()

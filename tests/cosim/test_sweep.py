@@ -308,7 +308,7 @@ def test_workers_and_scheduler_together_are_refused(tmp_path, capsys):
 
 
 def test_an_unreachable_scheduler_is_bad_input_and_nothing_is_written(tmp_path):
-    from cosim.sweep_cluster import ClusterError
+    from cosim.errors import ClusterError
 
     sweep = sweeps.load(write(tmp_path, FAILING))
     cluster = Cluster(scheduler="tcp://127.0.0.1:9", connect_timeout_s=1.0)
