@@ -36,6 +36,8 @@ def main(argv=None) -> int:
     fig["realtime_factor"] = per_step.realtime_factor(fig["closed_loop_us"])
     fig["short_run"] = process.long_run(60.0)
     fig["hour_run"] = process.long_run(hour)
+    fig["short_run_no_report"] = process.long_run(60.0, report=False)
+    fig["hour_run_no_report"] = process.long_run(hour, report=False)
     fig["cli_run_controller1"] = process.cli_wall(3 if args.quick else 5)
     report(fig, hour)
     if args.json:
@@ -57,11 +59,14 @@ def report(fig: dict, hour: float) -> None:
     print(f"  closed loop, Controller I, recorded         {fig['closed_loop_us']:8.2f}"
           f"   {fig['ratio_closed_loop_to_raw']:5.2f}x raw (target <= 3x)")
     print(f"  real-time factor                            {fig['realtime_factor']:8.0f}x")
-    s, h = fig["short_run"], fig["hour_run"]
-    print("whole runs (fresh process each)")
-    print(f"  {s['steps']:7d} steps: peak RSS {s['peak_rss_mb']:6.1f} MB, wall {s['wall_s']:.2f} s")
-    print(f"  {h['steps']:7d} steps ({hour / 3600:.2g} h simulated): peak RSS "
-          f"{h['peak_rss_mb']:6.1f} MB (target < 150 MB), wall {h['wall_s']:.2f} s")
+    print("whole runs of Controller I (fresh process each; peak RSS = ru_maxrss)")
+    for suffix, what in (("", "with its HTML report"), ("_no_report", "master only")):
+        s, h = fig[f"short_run{suffix}"], fig[f"hour_run{suffix}"]
+        print(f"  {what}:")
+        print(f"    {s['steps']:7d} steps: peak RSS {s['peak_rss_mb']:6.1f} MB, "
+              f"wall {s['wall_s']:.2f} s")
+        print(f"    {h['steps']:7d} steps ({hour / 3600:.2g} h simulated): peak RSS "
+              f"{h['peak_rss_mb']:6.1f} MB (target < 150 MB), wall {h['wall_s']:.2f} s")
     c = fig["cli_run_controller1"]
     print(f"  robocosim run controller1, process start to exit: median {c['median_s']:.2f} s, "
           f"max {c['max_s']:.2f} s, first {c['first_s']:.2f} s (target < 3 s)")

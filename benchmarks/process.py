@@ -14,22 +14,23 @@ from pathlib import Path
 _CHILD = """
 import json, resource, sys, time
 from cosim import api
-duration = float(sys.argv[1])
+duration, report = float(sys.argv[1]), sys.argv[3] == "report"
 sc = api.load_scenario("controller1", {"duration": duration, "error_window": [0.0, duration]})
 t0 = time.perf_counter()
-result = api.run(sc, sys.argv[2])   # as `robocosim run`: the HTML report included
+result = api.run(sc, sys.argv[2], report=report)   # report: as `robocosim run` does
 wall = time.perf_counter() - t0
 print(json.dumps({"status": result.status, "steps": result.metrics["steps"], "wall_s": wall,
                   "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
 
 
-def long_run(duration_s: float) -> dict:
-    """Run Controller I for ``duration_s`` simulated seconds in a fresh process; its peak
-    resident memory (MB, ru_maxrss), steps and wall time."""
+def long_run(duration_s: float, report: bool = True) -> dict:
+    """Run Controller I for ``duration_s`` simulated seconds in a fresh process (with or
+    without its HTML report); its peak resident memory (MB, ru_maxrss), steps and wall."""
     with tempfile.TemporaryDirectory() as tmp:
-        out = subprocess.run([sys.executable, "-c", _CHILD, str(duration_s), str(Path(tmp) / "r")],
-                             check=True, capture_output=True, text=True)
+        argv = [sys.executable, "-c", _CHILD, str(duration_s), str(Path(tmp) / "r"),
+                "report" if report else "no-report"]
+        out = subprocess.run(argv, check=True, capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
