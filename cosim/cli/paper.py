@@ -29,6 +29,8 @@ def run(args) -> int:
     window = results[0].metrics["error_window_s"] if results else None
     print(table(results, window))
     write_json(Path(args.out) / "summary.json", {"runs": [r.metrics for r in results]})
-    print(f"suite folder: {args.out}")
+    index = Path(args.out) / "index.html"
+    print(f"suite folder: {args.out}" + (f"; open {index} for the paper's claims against these "
+                                         f"numbers" if index.is_file() else ""))
     # a law that diverges is a finding, not an error; a run that failed is
     return 1 if any(r.status == "failed" for r in results) else 0
