@@ -96,11 +96,11 @@ def write_diagnostics(diag, dx, dx_dot, s, det, projected):
 
 
 @jit
-def singular_step(u, theta, theta_next, diag, dx, dx_dot, det):
+def singular_step(u, theta, theta_next, diag, ref):
     """Outputs of a step refused because J_hat is near-singular: u = nan, estimates kept."""
     u[:] = np.nan
     theta_next[:] = theta
-    write_diagnostics(diag, dx, dx_dot, np.full(dx.shape[0], np.nan), det, 0)
+    write_diagnostics(diag, ref.dx, ref.dx_dot, ref.s, ref.det_J_hat, ref.restored)
     return SINGULAR
 
 

@@ -21,13 +21,10 @@ import numpy as np
 from controller._jit import jit
 from controller.laws import checks
 from controller.laws.base import LawSpec, Projection, register_law
-from controller.laws.common import (
-    dynamic_update, factor_jacobian, finite_status, jacobian_hat_dot, kinematic_rate,
-    measurement, reference, reference_acceleration_mixed, reference_velocity_mixed,
-    singular_step, write_diagnostics,
-)
+from controller.laws.common import singular_step
 from controller.laws.linalg import matvec
-from controller.laws.projection import project_rate, restore
+from controller.laws.reference import mixed_reference
+from controller.laws.update import finish_torque
 from controller.robots.base import Y_d
 
 
@@ -45,28 +42,14 @@ class Controller2(NamedTuple):
 @jit
 def kernel(p, theta, y, r, h, u, theta_next, diag):
     """One step of Controller II; see the module docstring. Returns the status code."""
-    q, qd, x, xd = measurement(y)
-    x_d, xd_d, xdd_d = reference(r)
     p_d = p.Gamma_d.shape[0]
+    ref = mixed_reference(p.robot, p.projection, p.alpha, p.Gamma_k, theta[p_d:], y, r, True)
+    if ref.singular:
+        return singular_step(u, theta, theta_next, diag, ref)
     ahat_d = theta[:p_d]
-    ahat_k, restored = restore(p.robot, p.projection, q, theta[p_d:])
-    dx, dx_dot = x - x_d, xd - xd_d
-    J_hat, LU, piv, det, singular = factor_jacobian(p.robot, q, ahat_k)
-    if singular:
-        return singular_step(u, theta, theta_next, diag, dx, dx_dot, det)
-    qr_d = reference_velocity_mixed(LU, piv, J_hat, xd_d, dx, p.alpha)
-    ahat_k_dot = kinematic_rate(p.robot, p.Gamma_k, q, qd, dx)
-    J_hat_dot = jacobian_hat_dot(p.robot, q, qd, ahat_k, ahat_k_dot)
-    qr_dd = reference_acceleration_mixed(LU, piv, J_hat, J_hat_dot, xd_d, xdd_d, dx, dx_dot,
-                                         p.alpha)
-    s = qd - qr_d
-    Yd = Y_d(p.robot, q, qd, qr_d, qr_dd)
-    u[:] = -matvec(p.K, s) + matvec(Yd, ahat_d)
-    theta_next[:p_d] = dynamic_update(ahat_d, p.Gamma_d, Yd, s, h)
-    ahat_k_next, projected = project_rate(p.robot, p.projection, q, ahat_k, ahat_k_dot, h)
-    theta_next[p_d:] = ahat_k_next
-    write_diagnostics(diag, dx, dx_dot, s, det, restored | projected)
-    return finite_status(u, theta_next)
+    Yd = Y_d(p.robot, ref.q, ref.qd, ref.qr_d, ref.qr_dd)
+    u[:] = -matvec(p.K, ref.s) + matvec(Yd, ahat_d)                           # (11)
+    return finish_torque(p, ref, ahat_d, Yd, h, u, theta_next, diag)           # (12), (a10)
 
 
 register_law(Controller2, kernel)

@@ -20,13 +20,10 @@ import numpy as np
 from controller._jit import jit
 from controller.laws import checks
 from controller.laws.base import LawSpec, Projection, register_law
-from controller.laws.common import (
-    dynamic_update, factor_jacobian, finite_status, jacobian_hat_dot, kinematic_rate,
-    measurement, reference, reference_acceleration_inverse, reference_velocity_inverse,
-    singular_step, write_diagnostics,
-)
+from controller.laws.common import singular_step
 from controller.laws.linalg import matvec
-from controller.laws.projection import project_rate, restore
+from controller.laws.reference import inverse_reference
+from controller.laws.update import finish_torque
 from controller.robots.base import Y_d
 
 
@@ -45,27 +42,15 @@ class EstimatedInertia(NamedTuple):
 @jit
 def kernel(p, theta, y, r, h, u, theta_next, diag):
     """One step of the estimated-inertia law; see the module docstring."""
-    q, qd, x, xd = measurement(y)
-    x_d, xd_d, xdd_d = reference(r)
     p_d = p.Gamma_d.shape[0]
+    ref = inverse_reference(p.robot, p.projection, p.alpha, p.beta, p.Gamma_k, theta[p_d:], y,
+                            r, False, True)
+    if ref.singular:
+        return singular_step(u, theta, theta_next, diag, ref)
     ahat_d = theta[:p_d]
-    ahat_k, restored = restore(p.robot, p.projection, q, theta[p_d:])
-    dx, dx_dot = x - x_d, xd - xd_d
-    J_hat, LU, piv, det, singular = factor_jacobian(p.robot, q, ahat_k)
-    if singular:
-        return singular_step(u, theta, theta_next, diag, dx, dx_dot, det)
-    qr_d = reference_velocity_inverse(LU, piv, xd_d, dx, p.alpha)
-    ahat_k_dot = kinematic_rate(p.robot, p.Gamma_k, q, qr_d, (p.beta / p.alpha) * dx_dot + dx)
-    J_hat_dot = jacobian_hat_dot(p.robot, q, qd, ahat_k, ahat_k_dot)
-    qr_dd = reference_acceleration_inverse(LU, piv, xdd_d - p.alpha * dx_dot, J_hat_dot, qr_d)
-    s = qd - qr_d
-    Yd_star = Y_d(p.robot, q, qd, qr_d, qr_dd - p.lambda_c * s)
-    u[:] = matvec(Yd_star, ahat_d)
-    theta_next[:p_d] = dynamic_update(ahat_d, p.Gamma_d, Yd_star, s, h)
-    ahat_k_next, projected = project_rate(p.robot, p.projection, q, ahat_k, ahat_k_dot, h)
-    theta_next[p_d:] = ahat_k_next
-    write_diagnostics(diag, dx, dx_dot, s, det, restored | projected)
-    return finite_status(u, theta_next)
+    Yd_star = Y_d(p.robot, ref.q, ref.qd, ref.qr_d, ref.qr_dd - p.lambda_c * ref.s)
+    u[:] = matvec(Yd_star, ahat_d)                                  # (11) with K = (21)
+    return finish_torque(p, ref, ahat_d, Yd_star, h, u, theta_next, diag)   # (22), (13)
 
 
 register_law(EstimatedInertia, kernel)

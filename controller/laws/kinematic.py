@@ -19,11 +19,9 @@ import numpy as np
 from controller._jit import jit
 from controller.laws import checks
 from controller.laws.base import LawSpec, Projection, register_law
-from controller.laws.common import (
-    factor_jacobian, finite_status, kinematic_rate, measurement, reference,
-    reference_velocity_inverse, reference_velocity_mixed, singular_step, write_diagnostics,
-)
-from controller.laws.projection import project_rate, restore
+from controller.laws.common import singular_step
+from controller.laws.reference import inverse_reference, mixed_reference
+from controller.laws.update import finish_kinematic
 
 
 class VelocityController1(NamedTuple):
@@ -48,37 +46,22 @@ class VelocityController2(NamedTuple):
 @jit
 def kernel1(p, theta, y, r, h, u, theta_next, diag):
     """qr_d (6) as the joint-velocity command, ahat_k by (13)."""
-    q, qd, x, xd = measurement(y)
-    x_d, xd_d, xdd_d = reference(r)
-    ahat_k, restored = restore(p.robot, p.projection, q, theta)
-    dx, dx_dot = x - x_d, xd - xd_d
-    J_hat, LU, piv, det, singular = factor_jacobian(p.robot, q, ahat_k)
-    if singular:
-        return singular_step(u, theta, theta_next, diag, dx, dx_dot, det)
-    qr_d = reference_velocity_inverse(LU, piv, xd_d, dx, p.alpha)
-    rate = kinematic_rate(p.robot, p.Gamma_k, q, qr_d, (p.beta / p.alpha) * dx_dot + dx)
-    u[:] = qr_d
-    theta_next[:], projected = project_rate(p.robot, p.projection, q, ahat_k, rate, h)
-    write_diagnostics(diag, dx, dx_dot, qd - qr_d, det, restored | projected)
-    return finite_status(u, theta_next)
+    ref = inverse_reference(p.robot, p.projection, p.alpha, p.beta, p.Gamma_k, theta, y, r,
+                            False, False)
+    if ref.singular:
+        return singular_step(u, theta, theta_next, diag, ref)
+    u[:] = ref.qr_d
+    return finish_kinematic(p, ref, h, u, theta_next, diag)
 
 
 @jit
 def kernel2(p, theta, y, r, h, u, theta_next, diag):
     """qr_d (a8) as the joint-velocity command, ahat_k by (a10)."""
-    q, qd, x, xd = measurement(y)
-    x_d, xd_d, xdd_d = reference(r)
-    ahat_k, restored = restore(p.robot, p.projection, q, theta)
-    dx, dx_dot = x - x_d, xd - xd_d
-    J_hat, LU, piv, det, singular = factor_jacobian(p.robot, q, ahat_k)
-    if singular:
-        return singular_step(u, theta, theta_next, diag, dx, dx_dot, det)
-    qr_d = reference_velocity_mixed(LU, piv, J_hat, xd_d, dx, p.alpha)
-    rate = kinematic_rate(p.robot, p.Gamma_k, q, qd, dx)
-    u[:] = qr_d
-    theta_next[:], projected = project_rate(p.robot, p.projection, q, ahat_k, rate, h)
-    write_diagnostics(diag, dx, dx_dot, qd - qr_d, det, restored | projected)
-    return finite_status(u, theta_next)
+    ref = mixed_reference(p.robot, p.projection, p.alpha, p.Gamma_k, theta, y, r, False)
+    if ref.singular:
+        return singular_step(u, theta, theta_next, diag, ref)
+    u[:] = ref.qr_d
+    return finish_kinematic(p, ref, h, u, theta_next, diag)
 
 
 register_law(VelocityController1, kernel1)
