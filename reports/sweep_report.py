@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from cosim import sweep_summary as summary
-from reports import page, templates
+from reports import page
 from reports import plotly_spec as ps
 from reports.page import Figures, millimetres
 
@@ -26,54 +26,6 @@ FILE_NAME = "report.html"
 #: Members listed by name in the "did not end ok" table, at most.
 LISTED = 50
 
-SWEEP = r"""{% extends "base.html" %}
-{% from "macros.html" import kv_table, grid, figure_block %}
-{% block body %}
-<p class="lead">robocosim sweep report</p>
-<h1>{{ heading }}</h1>
-<p class="lead">{{ description }}</p>
-<div class="banner {{ banner_class }}">{{ banner }}</div>
-{{ kv_table(header_rows) }}
-<h2 id="laws">Per law</h2>
-{{ grid(law_header, law_rows, numeric=(2, 3, 4, 5, 6, 7, 8, 9)) }}
-<p>{{ error_note }}</p>
-<div class="figs">{% for fig in law_figures %}{{ figure_block(fig, fig.wide) }}{% endfor %}</div>
-{% if point_rows %}
-<h2 id="grid">Per grid point</h2>
-{{ grid(point_header, point_rows, numeric=point_numeric) }}
-{% endif %}
-{% if heatmaps %}
-<h2 id="heatmaps">Over the grid</h2>
-<div class="figs">{% for fig in heatmaps %}{{ figure_block(fig, fig.wide) }}{% endfor %}</div>
-{% endif %}
-{% if bad_rows %}
-<h2 id="not-ok">Members that did not end ok</h2>
-{{ grid(("member", "base", "status", "at [s]", "message"), bad_rows, numeric=(3,)) }}
-{% if bad_more %}<p>… and {{ bad_more }} more (see results.csv).</p>{% endif %}
-{% endif %}
-<h2 id="definition">The sweep file</h2>
-<pre class="mono">{{ sweep_text }}</pre>
-{% endblock %}
-"""
-
-
-def _render(out: Path, title: str, figs: Figures, **context) -> Path:
-    """Like :func:`reports.page.render`, with this module's template next to the shared ones."""
-    import jinja2
-    from markupsafe import Markup
-
-    env = jinja2.Environment(
-        loader=jinja2.DictLoader({**templates.TEMPLATES, "sweep.html": SWEEP}),
-        autoescape=True, undefined=jinja2.StrictUndefined, trim_blocks=True,
-        lstrip_blocks=True)
-    env.filters.update(num=page.number, mm=page.millimetres, script_json=page.script_json)
-    text = env.get_template("sweep.html").render(
-        page_title=title, figure_specs=figs.specs, figure_config=page.FIGURE_CONFIG,
-        plotly_js=Markup(page.plotly_js()) if figs.specs else "", suite=True, **context)
-    tmp = out.with_name(f".{out.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(out)
-    return out
 
 
 def _pct(fraction: float) -> str:
@@ -241,8 +193,9 @@ def write_report(folder: str | Path) -> Path:
     bad_rows, bad_more = _bad_rows(table)
     n_bad = int((table["status"] != "ok").sum())
     sweep_file = folder / "sweep.toml"
-    return _render(
-        folder / FILE_NAME, f"{meta['name']}: robocosim sweep report", figs,
+    return page.render(
+        "sweep.html", folder / FILE_NAME, title=f"{meta['name']}: robocosim sweep report",
+        figures=figs, suite=True,
         heading=meta["name"], description=meta.get("description") or "",
         banner=f"{len(table) - n_bad} of {len(table)} members ended ok; {n_bad} diverged "
                f"or failed.", banner_class="ok" if n_bad == 0 else "warning",

@@ -185,4 +185,36 @@ SUITE = r"""{% extends "base.html" %}
 {% endblock %}
 """
 
-TEMPLATES = {"base.html": BASE, "macros.html": MACROS, "run.html": RUN, "suite.html": SUITE}
+SWEEP = r"""{% extends "base.html" %}
+{% from "macros.html" import kv_table, grid, figure_block %}
+{% block body %}
+<p class="lead">robocosim sweep report</p>
+<h1>{{ heading }}</h1>
+<p class="lead">{{ description }}</p>
+<div class="banner {{ banner_class }}">{{ banner }}</div>
+{{ kv_table(header_rows) }}
+<h2 id="laws">Per law</h2>
+{{ grid(law_header, law_rows, numeric=(2, 3, 4, 5, 6, 7, 8, 9)) }}
+<p>{{ error_note }}</p>
+<div class="figs">{% for fig in law_figures %}{{ figure_block(fig, fig.wide) }}{% endfor %}</div>
+{% if point_rows %}
+<h2 id="grid">Per grid point</h2>
+{{ grid(point_header, point_rows, numeric=point_numeric) }}
+{% endif %}
+{% if heatmaps %}
+<h2 id="heatmaps">Over the grid</h2>
+<div class="figs">{% for fig in heatmaps %}{{ figure_block(fig, fig.wide) }}{% endfor %}</div>
+{% endif %}
+{% if bad_rows %}
+<h2 id="not-ok">Members that did not end ok</h2>
+{{ grid(("member", "base", "status", "at [s]", "message"), bad_rows, numeric=(3,)) }}
+{% if bad_more %}<p>… and {{ bad_more }} more (see results.csv).</p>{% endif %}
+{% endif %}
+<h2 id="definition">The sweep file</h2>
+<pre class="mono">{{ sweep_text }}</pre>
+{% endblock %}
+"""
+
+
+TEMPLATES = {"base.html": BASE, "macros.html": MACROS, "run.html": RUN, "suite.html": SUITE,
+             "sweep.html": SWEEP}
