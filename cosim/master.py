@@ -15,6 +15,9 @@ ends it as ``failed``; either way every row up to it is on disk.
 
 from __future__ import annotations
 
+import contextlib
+import sys
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -206,7 +209,9 @@ def _simulate(scenario, setup, plant, folder, cols, progress) -> dict:
     acc = MetricsAccumulator(cyc.layout(scenario.model.n, scenario.theta0.size),
                              scenario.model.n, scenario.data["error_window"],
                              scenario.law.command == "torque")
-    loop = _Loop(scenario, setup, plant, recorder, acc)
+    with _slow_notice(f"compiling {scenario.law.name} for {scenario.model.name} (numba; "
+                      f"cached after the first run)...", progress):
+        loop = _Loop(scenario, setup, plant, recorder, acc)
     bar = _progress(scenario, progress)
     failure = None
     try:
@@ -239,6 +244,18 @@ def _metrics(scenario, loop: _Loop, acc: MetricsAccumulator, failure: str | None
         "step_s": scenario.step,
         "duration_s": scenario.duration,
     }
+
+
+@contextlib.contextmanager
+def _slow_notice(message: str, enabled: bool, after_s: float = 2.0):
+    """Say ``message`` on stderr if the block takes longer than ``after_s``."""
+    timer = threading.Timer(after_s, lambda: print(message, file=sys.stderr, flush=True))
+    if enabled:
+        timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
 
 
 class _NoBar:
