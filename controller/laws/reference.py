@@ -51,7 +51,7 @@ def _singular(q, qd, dx, dx_dot, ahat_k, J_hat, det, restored):
                      nan_n, nan_n, nan_n, restored, True)
 
 
-@jit
+@jit(inline="always")
 def inverse_reference(robot, proj, alpha, beta, Gamma_k, ahat_k_in, y, r, rate_on_qd,
                       acceleration):
     """qr_d (6), qr_dd (7), s (8) and ahat_k' = Gamma_k Y_k^T(q, v) [(beta/alpha) dx' + dx]
@@ -76,7 +76,7 @@ def inverse_reference(robot, proj, alpha, beta, Gamma_k, ahat_k_in, y, r, rate_o
                      restored, False)
 
 
-@jit
+@jit(inline="always")
 def mixed_reference(robot, proj, alpha, Gamma_k, ahat_k_in, y, r, acceleration):
     """qr_d (a8), its time derivative, s (8) and ahat_k' = Gamma_k Y_k^T(q, qd) dx (a10)."""
     q, qd, x, xd = measurement(y)
