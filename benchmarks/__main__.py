@@ -59,7 +59,7 @@ def report(fig: dict, hour: float) -> None:
     print(f"  closed loop, Controller I, recorded         {fig['closed_loop_us']:8.2f}"
           f"   {fig['ratio_closed_loop_to_raw']:5.2f}x raw (target <= 3x)")
     print(f"  real-time factor                            {fig['realtime_factor']:8.0f}x")
-    print("whole runs of Controller I (fresh process each; peak RSS = ru_maxrss)")
+    print("whole runs of Controller I (fresh process each; peak RSS = VmHWM)")
     for suffix, what in (("", "with its HTML report"), ("_no_report", "master only")):
         s, h = fig[f"short_run{suffix}"], fig[f"hour_run{suffix}"]
         print(f"  {what}:")

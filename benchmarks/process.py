@@ -12,21 +12,25 @@ import time
 from pathlib import Path
 
 _CHILD = """
-import json, resource, sys, time
+import json, sys, time
 from cosim import api
 duration, report = float(sys.argv[1]), sys.argv[3] == "report"
 sc = api.load_scenario("controller1", {"duration": duration, "error_window": [0.0, duration]})
 t0 = time.perf_counter()
 result = api.run(sc, sys.argv[2], report=report)   # report: as `robocosim run` does
 wall = time.perf_counter() - t0
+# VmHWM is this process's own high-water mark; ru_maxrss would also count the parent's
+# resident set at fork time (Linux keeps it across exec)
+with open("/proc/self/status") as fh:
+    hwm = next(int(line.split()[1]) for line in fh if line.startswith("VmHWM:"))
 print(json.dumps({"status": result.status, "steps": result.metrics["steps"], "wall_s": wall,
-                  "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+                  "peak_rss_mb": hwm / 1024}))
 """
 
 
 def long_run(duration_s: float, report: bool = True) -> dict:
     """Run Controller I for ``duration_s`` simulated seconds in a fresh process (with or
-    without its HTML report); its peak resident memory (MB, ru_maxrss), steps and wall."""
+    without its HTML report); its peak resident memory (MB, VmHWM), steps and wall."""
     with tempfile.TemporaryDirectory() as tmp:
         argv = [sys.executable, "-c", _CHILD, str(duration_s), str(Path(tmp) / "r"),
                 "report" if report else "no-report"]
