@@ -3,7 +3,7 @@ in this process (no Dask) against a Dask LocalCluster, on the same sweep.
 
 The sweep is paper_sensitivity's design with fewer samples: Controller I and the
 transpose-Jacobian baseline, Gamma_d in {20, ..., 1000}, q(0) within +-0.03 rad, 10 s runs
-at 5 ms. Both go through :func:`cosim.sweep_runner.run_sweep` (planning, run folders, table).
+at 5 ms. Both go through :func:`cosim.sweep.runner.run_sweep` (planning, run folders, table).
 Printed, not asserted: the machine is shared and its second core is not always there.
 """
 
@@ -28,7 +28,7 @@ samples = {samples}
 
 
 def _timed_sweep(sweep, out: Path, cluster) -> dict:
-    from cosim.sweep_runner import run_sweep
+    from cosim.sweep.runner import run_sweep
 
     t0 = time.perf_counter()
     result = run_sweep(sweep, out, cluster, progress=False)
@@ -43,14 +43,14 @@ def _timed_sweep(sweep, out: Path, cluster) -> dict:
 
 def serial(sweep, out: Path) -> dict:
     """This process, one member after the other (the first loads the compiled kernels)."""
-    from cosim.sweep_cluster import Cluster
+    from cosim.sweep.cluster import Cluster
 
     return _timed_sweep(sweep, out, Cluster(workers=0))
 
 
 def local_cluster(sweep, out: Path, workers: int) -> dict:
     """The sweep's own LocalCluster of ``workers`` processes, its start-up timed apart."""
-    from cosim.sweep_cluster import Cluster, client_for
+    from cosim.sweep.cluster import Cluster, client_for
 
     t0 = time.perf_counter()
     with client_for(Cluster(workers=workers), len(sweep.members)) as client:

@@ -18,7 +18,6 @@ from pathlib import Path
 
 import numba
 
-
 KERNEL_SOURCES = ("_jit.py", "robots/*.py", "laws/*.py")
 
 

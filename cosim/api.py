@@ -12,7 +12,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Mapping
 
-from cosim import master, scenario as scenarios
+from cosim import master
+from cosim import scenario as scenarios
 from cosim.master import RunResult
 from cosim.scenario import Scenario
 

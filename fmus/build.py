@@ -26,9 +26,9 @@ import uuid
 import zipfile
 from pathlib import Path
 
-from cosim.errors import BuildError
 from fmus.description import model_description
 from fmus.variables import c_header, load_model
+from robocosim.errors import BuildError
 
 __all__ = ["MODELS", "FMI_VERSIONS", "build_fmu", "build_bundled", "ensure_bundled",
            "find_compiler", "default_build_dir"]
@@ -52,7 +52,7 @@ def find_compiler() -> list[str]:
 
     Raises
     ------
-    cosim.errors.BuildError
+    robocosim.errors.BuildError
         No compiler was found; the message says what to install.
     """
     cc = os.environ.get("CC", "").strip()
@@ -155,7 +155,7 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str) -> P
 
     Raises
     ------
-    cosim.errors.BuildError
+    robocosim.errors.BuildError
         No compiler, a malformed model folder, or a compiler error (its message included).
     """
     _check_version(fmi_version)
@@ -251,7 +251,7 @@ def ensure_bundled(fmi_version: str = "2.0", *, model: str = "Planar2R",
 
     Raises
     ------
-    cosim.errors.BuildError
+    robocosim.errors.BuildError
         It had to be built and could not be.
     """
     _check_version(fmi_version)

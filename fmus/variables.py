@@ -21,7 +21,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-from cosim.errors import BuildError
+from robocosim.errors import BuildError
 
 __all__ = ["Variable", "ModelTable", "load_model", "c_header"]
 
@@ -151,7 +151,7 @@ def load_model(model_dir: Path | str) -> ModelTable:
 
     Raises
     ------
-    cosim.errors.BuildError
+    robocosim.errors.BuildError
         A file is missing or malformed; the message names the file, the entry and what was
         expected.
     """

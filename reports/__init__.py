@@ -22,7 +22,7 @@ from reports.suite_report import write_suite_report
 def write_report(path: str | Path, *, rebuild_runs: bool = False) -> Path:
     """The report of a run folder, of a sweep folder (``sweep.json``), or the index of a
     suite folder; returns the page written."""
-    from cosim.errors import RunFolderError
+    from robocosim.errors import RunFolderError
 
     path = Path(path)
     if not path.is_dir():

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from cosim.runfolder import MARKER
+from robocosim.runfolder import MARKER
 
 FILE_NAME = "analysis.json"
 VERSION = 1

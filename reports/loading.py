@@ -1,7 +1,7 @@
 """What a report reads from a run folder: manifest, scenario, metrics, analysis.
 
 Nothing is rerun. A run folder without ``manifest.json`` or with an unreadable file is a
-:class:`~cosim.errors.RunFolderError`. A run that was killed before it wrote
+:class:`~robocosim.errors.RunFolderError`. A run that was killed before it wrote
 ``metrics.json`` still gets a report (marked unfinished): that is when one matters most.
 """
 
@@ -12,10 +12,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from cosim.errors import RunFolderError
-from cosim.runfolder import MARKER, read_json
 from reports import analysis as analysis_file
 from reports import series
+from robocosim.errors import RunFolderError
+from robocosim.runfolder import MARKER, read_json
 
 #: metrics.json statuses of a run that ended (``incomplete`` marks one still going or killed).
 FINISHED = ("ok", "diverged", "failed")
@@ -79,7 +79,7 @@ def is_run_folder(path: Path) -> bool:
 
 
 def _scenario(folder: Path) -> dict[str, Any]:
-    from cosim.tomlio import load_toml
+    from robocosim.tomlio import load_toml
 
     path = folder / "scenario.toml"
     if not path.is_file():

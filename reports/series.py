@@ -14,7 +14,7 @@ from typing import Callable, Iterator, Mapping
 
 import numpy as np
 
-from cosim.errors import RunFolderError
+from robocosim.errors import RunFolderError
 
 #: A derived signal: named columns of one part -> one array of the same length.
 Derivation = Callable[[Mapping[str, np.ndarray]], np.ndarray]

@@ -14,9 +14,8 @@ import numpy as np
 
 from reports import claims as paper_claims
 from reports import measures as run_measures
-from reports import page
+from reports import page, series
 from reports import plotly_spec as ps
-from reports import series
 from reports.loading import RunData, load_run, runs_in_suite
 from reports.page import Figures, millimetres, number
 from reports.run_report import FILE_NAME as RUN_REPORT

@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim import sweep_summary as summary
 from reports import page
 from reports import plotly_spec as ps
 from reports.page import Figures, millimetres
+from robocosim import sweepfolder as summary
 
 FILE_NAME = "report.html"
 #: Members listed by name in the "did not end ok" table, at most.

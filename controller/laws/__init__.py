@@ -9,11 +9,28 @@ co-simulation master's hot path).
 from __future__ import annotations
 
 from controller.laws import (
-    controller1, controller2, estimated_inertia, kinematic, transpose_jacobian,
+    controller1,
+    controller2,
+    estimated_inertia,
+    kinematic,
+    transpose_jacobian,
 )
 from controller.laws.base import (
-    NONFINITE, OK, PROJECTED_BOX, PROJECTED_DET, SINGULAR, STATUS_NAMES, Diagnostics,
-    Estimates, LawSpec, Projection, StepResult, diag_fields, law_step, no_projection, step,
+    NONFINITE,
+    OK,
+    PROJECTED_BOX,
+    PROJECTED_DET,
+    SINGULAR,
+    STATUS_NAMES,
+    Diagnostics,
+    Estimates,
+    LawSpec,
+    Projection,
+    StepResult,
+    diag_fields,
+    law_step,
+    no_projection,
+    step,
 )
 
 LAWS: dict[str, LawSpec] = {

@@ -19,12 +19,11 @@ at compile time, inside other compiled code (the co-simulation master's inner lo
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Mapping, NamedTuple
+from typing import Callable, NamedTuple
 
 import numpy as np
 from numba.core import types
 from numba.extending import overload
-
 
 #: Step status codes returned by every kernel.
 OK, NONFINITE, SINGULAR = 0, 1, 2

@@ -18,8 +18,8 @@ from typing import NamedTuple
 import numpy as np
 
 from controller._jit import jit
-from controller.laws.base import LawSpec, Projection, register_law
 from controller.laws import checks
+from controller.laws.base import LawSpec, Projection, register_law
 from controller.laws.common import singular_step
 from controller.laws.linalg import matvec
 from controller.laws.reference import inverse_reference

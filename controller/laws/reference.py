@@ -14,8 +14,14 @@ import numpy as np
 
 from controller._jit import jit
 from controller.laws.common import (
-    factor_jacobian, jacobian_hat_dot, kinematic_rate, measurement, reference,
-    reference_acceleration_inverse, reference_acceleration_mixed, reference_velocity_inverse,
+    factor_jacobian,
+    jacobian_hat_dot,
+    kinematic_rate,
+    measurement,
+    reference,
+    reference_acceleration_inverse,
+    reference_acceleration_mixed,
+    reference_velocity_inverse,
     reference_velocity_mixed,
 )
 from controller.laws.projection import restore

@@ -12,7 +12,7 @@ import importlib
 import sys
 import traceback
 
-from cosim.errors import RobocosimError
+from robocosim.errors import RobocosimError
 
 #: Subcommand modules, in the order ``robocosim --help`` lists them.
 SUBCOMMANDS = ("run", "paper", "sweep", "scenarios", "scenario_show", "inspect_fmu", "check",

@@ -73,15 +73,15 @@ def lines(a: dict, folder: Path) -> list[str]:
 
 
 def _is_run_folder(target: str) -> bool:
-    from cosim.runfolder import MARKER
+    from robocosim.runfolder import MARKER
 
     return (Path(target) / MARKER).is_file()
 
 
 def run(args) -> int:
     from cosim import analysis, api
-    from cosim.errors import ScenarioError
     from cosim.scenario import parse_assignments
+    from robocosim.errors import ScenarioError
 
     if _is_run_folder(args.target):
         if args.sets or args.out:

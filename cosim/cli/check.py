@@ -51,7 +51,7 @@ def run(args) -> int:
     from pathlib import Path
 
     from cosim.doctor import Options, diagnose, passed
-    from cosim.errors import ScenarioError
+    from robocosim.errors import ScenarioError
 
     if args.step is not None and not args.step > 0:
         raise ScenarioError(f"--step {args.step}: expected a positive number of seconds")

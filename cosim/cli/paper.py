@@ -23,7 +23,7 @@ def run(args) -> int:
 
     from cosim import api
     from cosim.cli.summary import table
-    from cosim.runfolder import write_json
+    from robocosim.runfolder import write_json
 
     results = api.run_paper(args.out, progress=not args.quiet)
     window = results[0].metrics["error_window_s"] if results else None

@@ -23,7 +23,7 @@ def run(args) -> int:
     import sys
 
     from reports import write_report
-    from reports.loading import load_run, is_run_folder
+    from reports.loading import is_run_folder, load_run
 
     page = write_report(args.folder, rebuild_runs=args.rebuild_runs)
     if is_run_folder(args.folder):

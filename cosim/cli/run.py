@@ -43,7 +43,7 @@ def run(args) -> int:
 
 def plant_overrides(args, sets: dict) -> dict:
     """The scenario keys that --plant, --ports and --isolate set; each at most once."""
-    from cosim.errors import ScenarioError
+    from robocosim.errors import ScenarioError
 
     flags = (("--plant", "plant.fmu", args.plant), ("--ports", "plant.ports", args.ports),
              ("--isolate", "plant.isolate", True if args.isolate else None))

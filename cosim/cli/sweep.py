@@ -8,7 +8,7 @@ import argparse
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser("sweep", help="run a sweep of scenario variations on Dask",
                        description="Run every member of a sweep file (grid and seeded random "
-                                   "variations of scenario keys, see cosim/sweep.py) into "
+                                   "variations of scenario keys, see docs/sweep-keys.md) into "
                                    "OUT/runs/<member>/, write OUT/results.parquet and "
                                    "OUT/results.csv and the report OUT/report.html. Members "
                                    "finished by an earlier run into OUT are skipped.")
@@ -29,8 +29,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def _cluster(args):
-    from cosim.errors import SweepError
-    from cosim.sweep_cluster import Cluster
+    from cosim.sweep.cluster import Cluster
+    from robocosim.errors import SweepError
 
     if args.workers is not None and args.scheduler:
         raise SweepError("--workers: applies to the local cluster only; with --scheduler "
@@ -59,26 +59,28 @@ def summary(result, cluster) -> str:
 
 def grouped(folder, limit: int = 60) -> str:
     """The outcome table per base and grid point (per base only for a large grid)."""
-    from cosim import sweep_summary
+    from robocosim import sweepfolder
 
-    meta, table = sweep_summary.read_folder(folder)
-    gs = sweep_summary.groups(meta, table)
+    meta, table = sweepfolder.read_folder(folder)
+    gs = sweepfolder.groups(meta, table)
     if len(gs) > limit:
-        gs = sweep_summary.groups(meta, table, by_grid=False)
-    return sweep_summary.text_table(gs)
+        gs = sweepfolder.groups(meta, table, by_grid=False)
+    return sweepfolder.text_table(gs)
 
 
 def run(args) -> int:
     from pathlib import Path
 
     from cosim import sweep as sweeps
-    from cosim.sweep_runner import run_sweep
+    from cosim.sweep.runner import run_sweep
 
     cluster = _cluster(args)
     definition = sweeps.load(args.sweep)
     out = Path(args.out) if args.out else Path("runs") / definition.name
+    from reports import write_run_report
+
     result = run_sweep(definition, out, cluster, progress=not args.quiet,
-                       run_reports=args.run_reports)
+                       after_run=write_run_report if args.run_reports else None)
     if not args.no_report:
         from reports.sweep_report import write_report
 

@@ -10,9 +10,9 @@ the run with an error instead of ending the host.
 
 from __future__ import annotations
 
-from cosim.errors import FmuOpenError
 from cosim.fmu.archive import FmuInfo, UnitInfo, VariableInfo, read_info, sha256_of, validate
 from cosim.fmu.logger import MessageLog
+from robocosim.errors import FmuOpenError
 
 INTERFACES = ("auto", "CoSimulation", "ModelExchange")
 

@@ -15,7 +15,7 @@ from pathlib import Path, PurePosixPath
 
 from fmpy import platform, platform_tuple, read_model_description
 
-from cosim.errors import FmuOpenError as FmuError
+from robocosim.errors import FmuOpenError as FmuError
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,7 @@ def sha256_of(path: Path) -> str:
 
 def _open_zip(path: Path) -> zipfile.ZipFile:
     if not path.is_file():
-        raise FmuError(f"no such file (expected an .fmu archive)", fmu=str(path))
+        raise FmuError("no such file (expected an .fmu archive)", fmu=str(path))
     try:
         archive = zipfile.ZipFile(path)
         bad = archive.testzip()

@@ -16,9 +16,9 @@ from typing import Mapping, Sequence
 import numpy as np
 from fmpy.fmi1 import FMICallException
 
-from cosim.errors import FmuError, FmuOpenError
 from cosim.fmu import logger
 from cosim.fmu.archive import FmuInfo, extract, remove
+from robocosim.errors import FmuError, FmuOpenError
 
 WARNING, FATAL = 1, 4
 REAL_TYPES = {"Real", "Float64", "Float32"}

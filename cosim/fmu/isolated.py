@@ -2,7 +2,7 @@
 
 A crash of the FMU's binary (a segmentation fault, an abort, an ``exit()``) then ends the
 worker, not the host: the next reply never comes, and the plant raises
-:class:`~cosim.errors.FmuError` "crashed (signal SIGSEGV) during fmi2DoStep at t=0.5 s",
+:class:`~robocosim.errors.FmuError` "crashed (signal SIGSEGV) during fmi2DoStep at t=0.5 s",
 which a run records as status ``failed`` with every row up to the crash kept.
 
 The price is one round trip per step: :meth:`IsolatedPlant.step` sends t, h and ``u`` and
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-import cosim.errors as errors
+import robocosim.errors as errors
 from cosim.fmu import worker as proto
 from cosim.fmu.archive import FmuInfo
 from cosim.fmu.logger import MessageLog

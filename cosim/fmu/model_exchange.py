@@ -9,7 +9,7 @@ iteration, restart).
 
 The solver calls the FMU from inside ctypes callbacks, where an exception would be lost:
 those callbacks record the first failing call instead (and hand CVode NaN derivatives, so
-that it stops), and ``step`` raises it as :class:`~cosim.errors.FmuError` afterwards.
+that it stops), and ``step`` raises it as :class:`~robocosim.errors.FmuError` afterwards.
 """
 
 from __future__ import annotations
@@ -20,9 +20,9 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model
 from fmpy.fmi3 import FMU3Model
 
-from cosim.errors import FmuError, FmuOpenError
 from cosim.fmu import logger
 from cosim.fmu.instance import WARNING, PlantInstance
+from robocosim.errors import FmuError, FmuOpenError
 
 #: CVode's relative tolerance (its absolute tolerance is RTOL times each state's nominal).
 RTOL = 1e-10

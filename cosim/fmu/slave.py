@@ -2,7 +2,7 @@
 
 The hot path (:meth:`CoSimPlant.read`, :meth:`write`, :meth:`step`) calls fmpy's loaded
 FMI functions directly on ctypes buffers allocated once; ``u`` and ``y`` are numpy views of
-those buffers. Every status worse than warning raises :class:`~cosim.errors.FmuError` naming
+those buffers. Every status worse than warning raises :class:`~robocosim.errors.FmuError` naming
 the FMU, the function, the time and what the FMU last logged.
 """
 
@@ -14,9 +14,9 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-from cosim.errors import FmuError, FmuOpenError
 from cosim.fmu import logger
 from cosim.fmu.instance import WARNING, PlantInstance
+from robocosim.errors import FmuError, FmuOpenError
 
 
 class CoSimPlant(PlantInstance):

@@ -33,7 +33,7 @@ STEP_HEADER = struct.Struct("<dd")
 
 def error_payload(exc: BaseException) -> bytes:
     """What the parent needs to raise ``exc`` again (:func:`cosim.fmu.isolated.rebuild`)."""
-    from cosim.errors import RobocosimError
+    from robocosim.errors import RobocosimError
 
     if isinstance(exc, RobocosimError):
         name, text = type(exc).__name__, str(exc)

@@ -12,9 +12,9 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from cosim.cli import main
-from cosim.errors import BuildError
 from fmus import build
 from fmus.build import build_fmu, ensure_bundled
+from robocosim.errors import BuildError
 
 DECAY = Path(__file__).parent / "models" / "Decay"
 

@@ -8,9 +8,9 @@ import shutil
 import numpy as np
 import pytest
 
-from cosim.runfolder import RunFolder
 from reports import analysis as analysis_file
 from reports import write_run_report
+from robocosim.runfolder import RunFolder
 from tests.reports import pages
 
 

@@ -7,9 +7,9 @@ import json
 import numpy as np
 import pytest
 
-from cosim.errors import RunFolderError
-from cosim.runfolder import RunFolder
 from reports import write_run_report
+from robocosim.errors import RunFolderError
+from robocosim.runfolder import RunFolder
 from tests.reports import pages
 
 RUN_FIGURES = {"fig-error", "fig-error-norm", "fig-command", "fig-ahat-d", "fig-ahat-k",

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from cosim import api
-from cosim.errors import RunFolderError
-from cosim.runfolder import RunFolder
 from reports import claims as paper_claims
 from reports import write_suite_report
 from reports.measures import error_measures
+from robocosim.errors import RunFolderError
+from robocosim.runfolder import RunFolder
 from tests.reports import pages
 
 NAMES = api.PAPER_SCENARIOS
@@ -60,7 +60,7 @@ def test_claims_table_gives_the_verdict_the_rules_give(paper_suite):
     c1 = metrics["controller1"]["max_err_m"]
     expect = paper_claims.REPRODUCED if 1e-3 <= c1 <= 2.25e-3 else paper_claims.NOT_REPRODUCED
     assert f"{1e3 * c1:.4g} mm is {c1 / 1.5e-3:.3g} × the claimed 1.5 mm" in text
-    assert f"claimed 1.5 mm; 'about' allows 1-2.25 mm. " in text
+    assert "claimed 1.5 mm; 'about' allows 1-2.25 mm. " in text
     row = text.split("Controller I: tracking error about 1.5 mm")[1].split("Adaptive transpose")[0]
     assert expect in row and (expect == paper_claims.NOT_REPRODUCED) == ("not reproduced" in row)
     c2 = metrics["controller2"]

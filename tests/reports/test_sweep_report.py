@@ -7,9 +7,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cosim.runfolder import write_json
-from cosim.sweep_runner import write_table
+from cosim.sweep.runner import write_table
 from reports.sweep_report import write_report
+from robocosim.runfolder import write_json
 from tests.reports import browser, pages
 from tests.reports.pages import values
 
@@ -118,7 +118,7 @@ def test_a_one_dimensional_grid_gets_no_heatmap(tmp_path):
 
 
 def test_a_folder_without_results_is_refused(tmp_path):
-    from cosim.errors import RunFolderError
+    from robocosim.errors import RunFolderError
 
     with pytest.raises(RunFolderError, match="sweep.json: missing"):
         write_report(tmp_path)

@@ -1,0 +1,133 @@
+"""From a scenario's [plant] table to an FMU, a checked port map and its parameters."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from cosim import fmu as fmu_access
+from cosim.plant import portmap as portmaps
+from cosim.scenario import Scenario
+from robocosim.errors import FmuOpenError, PortMapError, ScenarioError
+
+
+@dataclass(frozen=True)
+class PlantSetup:
+    """Everything needed to open the plant for a scenario, checked."""
+
+    info: fmu_access.FmuInfo
+    ports: portmaps.PortMap
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    parameters: dict[str, object]
+    true_parameters: dict | None   # {"a_d": [...], "a_k": [...]} when the FMU tells them
+    interface: str = "CoSimulation"   # the one used: CoSimulation or ModelExchange
+    isolate: bool = False             # the FMU runs in a worker process
+
+
+def fmu_file(scenario: Scenario) -> Path:
+    """The FMU the scenario names; the bundled one is built if missing or stale."""
+    path = scenario.fmu_path()
+    if path is None:
+        from fmus.build import ensure_bundled
+
+        return ensure_bundled(scenario.plant["fmi_version"])
+    if not path.is_file():
+        raise ScenarioError(f"{scenario.source}: plant.fmu: no such file {path}")
+    return path
+
+
+def _start_value(info, name: str, overrides: dict):
+    if name in overrides:
+        return overrides[name]
+    var = info.variables.get(name)
+    return None if var is None else var.start
+
+
+def check_binary(info, interface: str) -> None:
+    """The archive must hold a binary of ``interface`` for this platform (not loaded here)."""
+    expected = info.binary(interface)
+    if expected not in info.members:
+        present = sorted(m for m in info.members if m.startswith("binaries/") and
+                         not m.endswith("/"))
+        raise FmuOpenError(f"has no binary for this platform: expected {expected!r}, the "
+                           f"archive has {present or 'no binaries'}", fmu=info.name)
+
+
+def check_solver_step(scenario: Scenario, info, parameters: dict) -> None:
+    """The communication step must be a whole number of the FMU's ``solver_step``."""
+    value = _start_value(info, "solver_step", parameters)
+    if value is None:
+        return
+    solver = float(value)
+    ratio = scenario.step / solver
+    if solver <= 0 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+        raise ScenarioError(f"{scenario.source}: step: {scenario.step} s is not a whole "
+                            f"multiple of the FMU's solver_step = {solver} s")
+
+
+def true_parameters(scenario: Scenario, info, parameters: dict) -> dict | None:
+    """(a_d, a_k) of the plant, when the FMU declares every physical parameter of the robot
+    model by name (the bundled plant does); None otherwise: then the truth is unknown."""
+    physical = {}
+    for name in scenario.model.physical_defaults:
+        value = _start_value(info, name, parameters)
+        if value is None:
+            return None
+        physical[name] = float(value)
+    a_d, a_k = scenario.model.true_parameters(physical)
+    return {"a_d": a_d.tolist(), "a_k": a_k.tolist(), "physical": physical}
+
+
+def prepare(scenario: Scenario) -> PlantSetup:
+    """Locate, read and check the plant of ``scenario`` (the binary is not loaded yet)."""
+    info = fmu_access.read_info(fmu_file(scenario))
+    try:
+        interface = fmu_access.choose_interface(info, scenario.plant.get("interface", "auto"))
+    except FmuOpenError as exc:
+        raise ScenarioError(f"{scenario.source}: plant.interface: {exc}") from None
+    check_binary(info, interface)
+    ports = portmaps.load(scenario.ports_path())
+    command = scenario.law.command
+    portmaps.check_against(ports, info, command)
+    n = len(ports.signals["q"].variables)
+    if n != scenario.model.n:
+        raise PortMapError(f"{ports.source}: maps {n} joints; the robot model "
+                           f"{scenario.model.name} has {scenario.model.n}")
+    parameters = {**ports.parameters_for(command), **scenario.plant["parameters"],
+                  **ports.start_parameters(scenario.q0, scenario.qd0)}
+    for name in parameters:
+        var = info.variables.get(name)
+        if var is None or var.causality != "parameter":
+            kind = "no such variable" if var is None else f"causality {var.causality!r}"
+            if name in scenario.plant["parameters"]:
+                raise ScenarioError(f"{scenario.source}: plant.parameters.{name}: {info.name} "
+                                    f"has {kind}; expected a parameter")
+            raise PortMapError(f"{ports.source}: [parameters] or [modes.{command}] sets "
+                               f"{name!r}, but {info.name} has {kind}; expected a parameter")
+    if interface == "CoSimulation":
+        check_solver_step(scenario, info, parameters)
+    return PlantSetup(info, ports, ports.input_for(command).variables,
+                      tuple(ports.output_variables()), parameters,
+                      true_parameters(scenario, info, parameters), interface,
+                      bool(scenario.plant.get("isolate", False)))
+
+
+def check_initial_state(scenario: Scenario, setup: PlantSetup, y_si: np.ndarray) -> None:
+    """After initialisation the plant must be where the scenario starts it.
+
+    With a port map that has no [start] parameters the FMU's own start values rule; a
+    mismatch there would silently run another experiment than the scenario describes.
+    """
+    n = scenario.model.n
+    for name, want, got in (("q", scenario.q0, y_si[:n]), ("qd", scenario.qd0, y_si[n:2 * n])):
+        if not np.allclose(got, want, rtol=1e-9, atol=1e-9):
+            raise FmuOpenError(f"starts at {name} = {np.round(got, 9).tolist()}, but the scenario "
+                           f"says initial.{name} = {np.asarray(want).tolist()}; add "
+                           f"[start] {name} parameters to the port map or fix the scenario",
+                           fmu=setup.info.name, time=scenario.start_time)
+    if not np.all(np.isfinite(y_si)):
+        raise FmuOpenError(f"gives non-finite outputs after initialisation: {y_si.tolist()}",
+                       fmu=setup.info.name, time=scenario.start_time)

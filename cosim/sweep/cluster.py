@@ -1,0 +1,106 @@
+"""Where a sweep's members run: this process, a Dask LocalCluster, or an existing cluster.
+
+FMUs are not thread-safe, so a local cluster has worker *processes* with one thread each;
+on an existing cluster start workers with ``--nthreads 1`` (``cosim.sweep.runner`` also runs
+one member at a time per process, whatever the thread count).
+
+A crash of an FMU's binary kills the worker process running it. The local cluster's scheduler
+therefore hands each worker one member at a time (``worker-saturation`` 1.0: no member waits
+in a worker's queue, where its death would take it down too) and gives a member whose worker
+died one more try (``allowed-failures`` 1); after that the member is a failed row.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+from dataclasses import dataclass
+from typing import Any, Iterator
+
+from robocosim.errors import ClusterError
+
+#: Scheduler settings of the local cluster (see the module docstring).
+SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0,
+                    "distributed.scheduler.allowed-failures": 1}
+
+
+@dataclass(frozen=True)
+class Cluster:
+    """How to run members.
+
+    ``client``: an existing ``distributed.Client`` (the caller owns it); else ``scheduler``:
+    the address of a running Dask scheduler (``tcp://host:8786``); else ``workers``: the
+    number of LocalCluster worker processes (None: one per core, 0: no Dask, this process).
+    ``connect_timeout_s``: how long to try reaching ``scheduler``.
+    """
+
+    workers: int | None = None
+    scheduler: str | None = None
+    client: Any = None
+    connect_timeout_s: float = 10.0
+
+    def __post_init__(self):
+        if self.workers is not None and self.workers < 0:
+            raise ValueError(f"workers: expected an integer >= 0, got {self.workers}")
+        if self.workers is not None and self.scheduler:
+            raise ValueError("workers: the number of workers is for a local cluster; with a "
+                             "scheduler address the cluster's own workers run the sweep")
+
+    @property
+    def serial(self) -> bool:
+        return self.client is None and not self.scheduler and self.workers == 0
+
+    def describe(self) -> str:
+        if self.client is not None:
+            return "the given Dask client"
+        if self.scheduler:
+            return f"the Dask scheduler at {self.scheduler}"
+        if self.workers == 0:
+            return "this process (no Dask)"
+        return f"a local Dask cluster of {self.local_workers(None)} worker processes"
+
+    def local_workers(self, tasks: int | None) -> int:
+        n = self.workers or os.cpu_count() or 1
+        return max(1, min(n, tasks)) if tasks else n
+
+
+@contextlib.contextmanager
+def client_for(cluster: Cluster, tasks: int) -> Iterator[Any]:
+    """A ``distributed.Client`` for ``cluster`` (None when it is serial or there are no
+    ``tasks``), closed on exit unless the caller gave it.
+
+    Raises
+    ------
+    ClusterError
+        The scheduler cannot be reached or the local cluster does not start.
+    """
+    if cluster.serial or (tasks == 0 and cluster.client is None):
+        yield None           # nothing to run: no cluster to start or reach
+        return
+    if cluster.client is not None:
+        yield cluster.client
+        return
+    from distributed import Client, LocalCluster
+
+    if cluster.scheduler:
+        try:
+            client = Client(cluster.scheduler, timeout=cluster.connect_timeout_s)
+        except (OSError, TimeoutError) as exc:
+            raise ClusterError(f"--scheduler {cluster.scheduler}: cannot connect ({exc}); "
+                               f"expected a running `dask scheduler` address such as "
+                               f"tcp://127.0.0.1:8786") from None
+        with client:
+            yield client
+        return
+    import dask
+
+    try:
+        with dask.config.set(SCHEDULER_CONFIG):
+            local = LocalCluster(n_workers=cluster.local_workers(tasks), threads_per_worker=1,
+                                 processes=True, dashboard_address=None,
+                                 silence_logs=logging.ERROR)
+    except Exception as exc:  # noqa: BLE001 - whatever stops the cluster, say so
+        raise ClusterError(f"could not start a local Dask cluster: {exc}") from None
+    with local, Client(local) as client:
+        yield client
