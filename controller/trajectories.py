@@ -13,6 +13,8 @@ from typing import Mapping
 
 import numpy as np
 
+from robocosim.keys import Fail, Key, Number, Numbers, Text, read_all
+
 
 @dataclass(frozen=True)
 class Circle:
@@ -98,28 +100,49 @@ class PointToPoint:
 
 KINDS = {"circle": Circle, "point_to_point": PointToPoint}
 
+#: The keys of a scenario's [trajectory] table: ``kind``, then the fields of that kind.
+KIND = Key("kind", Text(tuple(KINDS)), "the shape of the desired trajectory x_d(t)")
+FIELDS: dict[str, tuple[Key, ...]] = {
+    "circle": (
+        Key("center", Numbers("n"), "centre; a circle in the plane of the first two task "
+            "coordinates, the others held at their centre value", "m"),
+        Key("radius", Number(positive=True), "radius", "m"),
+        Key("omega", Number(), "angular rate (negative: clockwise)", "rad/s"),
+        Key("phase", Number(), "angle at t = 0, from the first task axis", "rad",
+            default=0.0),
+    ),
+    "point_to_point": (
+        Key("start", Numbers("n"), "where the move starts", "m"),
+        Key("goal", Numbers("n"), "where it ends and holds", "m"),
+        Key("duration", Number(positive=True), "length of the minimum-jerk move", "s"),
+        Key("t0", Number(), "when the move starts", "s", default=0.0),
+    ),
+}
 
-def from_mapping(spec: Mapping) -> Circle | PointToPoint:
+
+def _value_error(key: str, message: str):
+    raise ValueError(f"trajectory.{key}: {message}")
+
+
+def from_mapping(spec: Mapping, n: int | None = None, fail: Fail = _value_error):
     """A trajectory from a scenario table ``{"kind": "circle", "center": [...], ...}``.
+
+    ``n`` is the number of task coordinates the vectors must have (None: any, at least 1);
+    ``fail(key, message)`` is called (and raises) for an unknown kind or a bad field.
 
     Raises
     ------
     ValueError
-        Naming the unknown kind or the bad field.
+        From the default ``fail``, naming ``trajectory.<key>``.
     """
-    spec = dict(spec)
-    kind = spec.pop("kind", None)
-    if kind not in KINDS:
-        raise ValueError(f"trajectory.kind: expected one of {sorted(KINDS)}, got {kind!r}")
-    cls = KINDS[kind]
-    fields = set(cls.__dataclass_fields__)
-    unknown = set(spec) - fields
-    if unknown:
-        raise ValueError(f"trajectory ({kind}): unknown key {sorted(unknown)}; "
-                         f"expected some of {sorted(fields)}")
-    try:
-        args = {k: tuple(float(x) for x in v) if isinstance(v, (list, tuple)) else float(v)
-                for k, v in spec.items()}
-        return cls(**args)
-    except TypeError as exc:
-        raise ValueError(f"trajectory ({kind}): {exc}") from None
+    kind = KIND.read(spec, fail)
+    fields = FIELDS[kind]
+    ctx = {"n": n} if n is not None else {}
+    values = read_all({k: v for k, v in spec.items() if k != "kind"}, fields, fail, "", ctx)
+    if kind == "circle" and len(values["center"]) < 2:
+        fail("center", f"expected at least 2 coordinates, got {len(values['center'])}")
+    if kind == "point_to_point" and len(values["start"]) != len(values["goal"]):
+        fail("goal", f"expected {len(values['start'])} coordinates like start, got "
+                     f"{len(values['goal'])}")
+    return KINDS[kind](**{k: tuple(v) if isinstance(v, list) else v
+                          for k, v in values.items()})

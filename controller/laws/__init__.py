@@ -1,6 +1,6 @@
 """The paper's control laws as pure compiled steps over any robot model.
 
-``get(name)`` returns a :class:`~controller.laws.base.LawSpec`; ``spec.make_params(model,
+``get(name)`` returns a :class:`~controller.laws.spec.LawSpec`; ``spec.make_params(model,
 **gains)`` builds the frozen parameters; :func:`step` runs one step without mutating
 anything; :func:`law_step` is the same kernel on caller-provided output buffers (the
 co-simulation master's hot path).
@@ -24,7 +24,6 @@ from controller.laws.base import (
     STATUS_NAMES,
     Diagnostics,
     Estimates,
-    LawSpec,
     Projection,
     StepResult,
     diag_fields,
@@ -32,6 +31,7 @@ from controller.laws.base import (
     no_projection,
     step,
 )
+from controller.laws.spec import LawSpec
 
 LAWS: dict[str, LawSpec] = {
     spec.name: spec

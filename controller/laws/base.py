@@ -1,4 +1,4 @@
-"""What every control law shares: its step contract, its registry, gains checking.
+"""What every control law shares: its step contract and the registry of its kernels.
 
 A law is a pure step. Its *parameters* are a frozen NamedTuple (the robot token and the
 gains); its *state* is the parameter estimates theta = [ahat_d, ahat_k]; one step maps
@@ -18,7 +18,6 @@ at compile time, inside other compiled code (the co-simulation master's inner lo
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Callable, NamedTuple
 
 import numpy as np
@@ -146,34 +145,3 @@ def step(params, state: Estimates, y, r, h: float) -> StepResult:
                     int(diag[3 * n + 1])),
         int(status),
     )
-
-
-@dataclass(frozen=True)
-class LawSpec:
-    """A law as scenarios see it.
-
-    Attributes
-    ----------
-    name : str
-        Scenario identifier (``law = "controller1"``).
-    title : str
-        What the report calls it.
-    equations : str
-        The paper's equations it implements.
-    command : str
-        ``"torque"`` (u = tau, N.m) or ``"velocity"`` (u = qd_cmd, rad/s).
-    make_params : callable
-        ``make_params(model, **gains) -> params``; ValueError naming a bad gain.
-    gains : tuple of str
-        Accepted gain names.
-    adapts_dynamics : bool
-        Whether theta's ahat_d part is adapted (False for the kinematic-only schemes).
-    """
-
-    name: str
-    title: str
-    equations: str
-    command: str
-    make_params: Callable[..., tuple]
-    gains: tuple[str, ...]
-    adapts_dynamics: bool = True

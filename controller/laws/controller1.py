@@ -13,48 +13,19 @@ J_hat' = dJ/dt(q, qd, ahat_k) + J(q, ahat_k').
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
-import numpy as np
-
 from controller._jit import jit
-from controller.laws import checks
-from controller.laws.base import LawSpec, Projection, register_law
+from controller.laws import gains
+from controller.laws.base import register_law
 from controller.laws.common import singular_step
 from controller.laws.linalg import matvec
 from controller.laws.reference import inverse_reference
+from controller.laws.spec import LawSpec
 from controller.laws.update import finish_torque
 from controller.robots.base import Y_d
 
-
-class Controller1(NamedTuple):
-    """Parameters of Adaptive Controller I.
-
-    Attributes
-    ----------
-    robot : NamedTuple
-        Robot token.
-    K : (n, n) ndarray
-        Joint-space feedback gain (N.m.s/rad), symmetric positive definite.
-    alpha : float
-        Task-space error gain (1/s), > 0.
-    beta : float
-        Weight of dx' in the kinematic adaptation (13), in [0, 1].
-    Gamma_d : (p_d, p_d) ndarray
-        Dynamic adaptation gain, symmetric positive semidefinite (0 turns it off).
-    Gamma_k : (p_k, p_k) ndarray
-        Kinematic adaptation gain, symmetric positive semidefinite.
-    projection : Projection
-        Remark 4 projection of ahat_k (disabled by default).
-    """
-
-    robot: tuple
-    K: np.ndarray
-    alpha: float
-    beta: float
-    Gamma_d: np.ndarray
-    Gamma_k: np.ndarray
-    projection: Projection
+GAINS = gains.select("K", "alpha", "beta", "Gamma_d", "Gamma_k", "projection")
+Controller1 = gains.parameters_type("Controller1", GAINS, __name__,
+                                    "Parameters of Adaptive Controller I.")
 
 
 @jit
@@ -74,24 +45,11 @@ def kernel(p, theta, y, r, h, u, theta_next, diag):
 register_law(Controller1, kernel)
 
 
-def make_params(model, *, K, alpha, beta, Gamma_d, Gamma_k, projection=None) -> Controller1:
-    """Controller I's parameters for ``model``; scalars gains mean multiples of I."""
-    return Controller1(
-        model.token,
-        checks.gain("K", K, model.n),
-        checks.positive("alpha", alpha),
-        checks.unit_interval("beta", beta),
-        checks.gain("Gamma_d", Gamma_d, model.n_ad, semi=True),
-        checks.gain("Gamma_k", Gamma_k, model.n_ak, semi=True),
-        checks.projection(model, projection),
-    )
-
-
 SPEC = LawSpec(
     name="controller1",
     title="Adaptive Controller I",
     equations="(6), (7), (8), (11), (12), (13)",
     command="torque",
-    make_params=make_params,
-    gains=("K", "alpha", "beta", "Gamma_d", "Gamma_k", "projection"),
+    params_type=Controller1,
+    gains=GAINS,
 )

@@ -14,29 +14,19 @@ the task-space gain is alpha J_hat J_hat^T, which is why the paper lowers alpha 
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
-import numpy as np
-
 from controller._jit import jit
-from controller.laws import checks
-from controller.laws.base import LawSpec, Projection, register_law
+from controller.laws import gains
+from controller.laws.base import register_law
 from controller.laws.common import singular_step
 from controller.laws.linalg import matvec
 from controller.laws.reference import mixed_reference
+from controller.laws.spec import LawSpec
 from controller.laws.update import finish_torque
 from controller.robots.base import Y_d
 
-
-class Controller2(NamedTuple):
-    """Parameters of Adaptive Controller II (as :class:`Controller1` without beta)."""
-
-    robot: tuple
-    K: np.ndarray
-    alpha: float
-    Gamma_d: np.ndarray
-    Gamma_k: np.ndarray
-    projection: Projection
+GAINS = gains.select("K", "alpha", "Gamma_d", "Gamma_k", "projection")
+Controller2 = gains.parameters_type("Controller2", GAINS, __name__,
+                                    "Parameters of Adaptive Controller II.")
 
 
 @jit
@@ -55,23 +45,11 @@ def kernel(p, theta, y, r, h, u, theta_next, diag):
 register_law(Controller2, kernel)
 
 
-def make_params(model, *, K, alpha, Gamma_d, Gamma_k, projection=None) -> Controller2:
-    """Controller II's parameters for ``model``; scalar gains mean multiples of I."""
-    return Controller2(
-        model.token,
-        checks.gain("K", K, model.n),
-        checks.positive("alpha", alpha),
-        checks.gain("Gamma_d", Gamma_d, model.n_ad, semi=True),
-        checks.gain("Gamma_k", Gamma_k, model.n_ak, semi=True),
-        checks.projection(model, projection),
-    )
-
-
 SPEC = LawSpec(
     name="controller2",
     title="Adaptive Controller II",
     equations="(a8), (8), (11), (12), (a10)",
     command="torque",
-    make_params=make_params,
-    gains=("K", "alpha", "Gamma_d", "Gamma_k", "projection"),
+    params_type=Controller2,
+    gains=GAINS,
 )

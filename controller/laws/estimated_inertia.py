@@ -13,30 +13,20 @@ V1' = -lambda_c s^T M s, and with known parameters dx decays at min(lambda_c, al
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
-import numpy as np
-
 from controller._jit import jit
-from controller.laws import checks
-from controller.laws.base import LawSpec, Projection, register_law
+from controller.laws import gains
+from controller.laws.base import register_law
 from controller.laws.common import singular_step
 from controller.laws.linalg import matvec
 from controller.laws.reference import inverse_reference
+from controller.laws.spec import LawSpec
 from controller.laws.update import finish_torque
 from controller.robots.base import Y_d
 
-
-class EstimatedInertia(NamedTuple):
-    """Parameters of the estimated-inertia variant (lambda_c in 1/s replaces K)."""
-
-    robot: tuple
-    lambda_c: float
-    alpha: float
-    beta: float
-    Gamma_d: np.ndarray
-    Gamma_k: np.ndarray
-    projection: Projection
+GAINS = gains.select("lambda_c", "alpha", "beta", "Gamma_d", "Gamma_k", "projection")
+EstimatedInertia = gains.parameters_type(
+    "EstimatedInertia", GAINS, __name__,
+    "Parameters of the estimated-inertia variant (lambda_c in 1/s replaces K).")
 
 
 @jit
@@ -56,25 +46,11 @@ def kernel(p, theta, y, r, h, u, theta_next, diag):
 register_law(EstimatedInertia, kernel)
 
 
-def make_params(model, *, lambda_c, alpha, beta, Gamma_d, Gamma_k,
-                projection=None) -> EstimatedInertia:
-    """The estimated-inertia law's parameters for ``model``."""
-    return EstimatedInertia(
-        model.token,
-        checks.positive("lambda_c", lambda_c),
-        checks.positive("alpha", alpha),
-        checks.unit_interval("beta", beta),
-        checks.gain("Gamma_d", Gamma_d, model.n_ad, semi=True),
-        checks.gain("Gamma_k", Gamma_k, model.n_ak, semi=True),
-        checks.projection(model, projection),
-    )
-
-
 SPEC = LawSpec(
     name="estimated_inertia",
     title="Controller I with estimated-inertia feedback",
     equations="(6), (7), (8), (13), (21), (22)",
     command="torque",
-    make_params=make_params,
-    gains=("lambda_c", "alpha", "beta", "Gamma_d", "Gamma_k", "projection"),
+    params_type=EstimatedInertia,
+    gains=GAINS,
 )

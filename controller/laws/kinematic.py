@@ -12,35 +12,20 @@ and bounded, which a fast servo gives.
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
-import numpy as np
-
 from controller._jit import jit
-from controller.laws import checks
-from controller.laws.base import LawSpec, Projection, register_law
+from controller.laws import gains
+from controller.laws.base import register_law
 from controller.laws.common import singular_step
 from controller.laws.reference import inverse_reference, mixed_reference
+from controller.laws.spec import LawSpec
 from controller.laws.update import finish_kinematic
 
-
-class VelocityController1(NamedTuple):
-    """Parameters of the kinematic scheme (6) + (13)."""
-
-    robot: tuple
-    alpha: float
-    beta: float
-    Gamma_k: np.ndarray
-    projection: Projection
-
-
-class VelocityController2(NamedTuple):
-    """Parameters of the kinematic scheme (a8) + (a10)."""
-
-    robot: tuple
-    alpha: float
-    Gamma_k: np.ndarray
-    projection: Projection
+GAINS1 = gains.select("alpha", "beta", "Gamma_k", "projection")
+GAINS2 = gains.select("alpha", "Gamma_k", "projection")
+VelocityController1 = gains.parameters_type(
+    "VelocityController1", GAINS1, __name__, "Parameters of the kinematic scheme (6) + (13).")
+VelocityController2 = gains.parameters_type(
+    "VelocityController2", GAINS2, __name__, "Parameters of the kinematic scheme (a8) + (a10).")
 
 
 @jit
@@ -68,32 +53,13 @@ register_law(VelocityController1, kernel1)
 register_law(VelocityController2, kernel2)
 
 
-def make_params1(model, *, alpha, beta, Gamma_k, projection=None) -> VelocityController1:
-    return VelocityController1(
-        model.token,
-        checks.positive("alpha", alpha),
-        checks.unit_interval("beta", beta),
-        checks.gain("Gamma_k", Gamma_k, model.n_ak, semi=True),
-        checks.projection(model, projection),
-    )
-
-
-def make_params2(model, *, alpha, Gamma_k, projection=None) -> VelocityController2:
-    return VelocityController2(
-        model.token,
-        checks.positive("alpha", alpha),
-        checks.gain("Gamma_k", Gamma_k, model.n_ak, semi=True),
-        checks.projection(model, projection),
-    )
-
-
 SPEC1 = LawSpec(
     name="velocity_controller1",
     title="Kinematic scheme (6) + (13) on a joint-velocity servo",
     equations="(6), (13); Remark 3",
     command="velocity",
-    make_params=make_params1,
-    gains=("alpha", "beta", "Gamma_k", "projection"),
+    params_type=VelocityController1,
+    gains=GAINS1,
     adapts_dynamics=False,
 )
 
@@ -102,7 +68,7 @@ SPEC2 = LawSpec(
     title="Kinematic scheme (a8) + (a10) on a joint-velocity servo",
     equations="(a8), (a10); Remark 3",
     command="velocity",
-    make_params=make_params2,
-    gains=("alpha", "Gamma_k", "projection"),
+    params_type=VelocityController2,
+    gains=GAINS2,
     adapts_dynamics=False,
 )

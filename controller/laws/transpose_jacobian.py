@@ -11,30 +11,24 @@ J_hat^T K J_hat s = J_hat^T K (J_hat qd - J_hat qr_d), a task-space PD seen thro
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
-import numpy as np
-
 from controller._jit import jit
-from controller.laws import checks
-from controller.laws.base import LawSpec, Projection, register_law
+from controller.laws import gains
+from controller.laws.base import register_law
 from controller.laws.common import singular_step
 from controller.laws.linalg import matvec, rmatvec
 from controller.laws.reference import inverse_reference
+from controller.laws.spec import LawSpec
 from controller.laws.update import finish_torque
 from controller.robots.base import Y_d
 
-
-class TransposeJacobian(NamedTuple):
-    """Parameters of the baseline (as :class:`Controller1`; K acts in task space)."""
-
-    robot: tuple
-    K: np.ndarray
-    alpha: float
-    beta: float
-    Gamma_d: np.ndarray
-    Gamma_k: np.ndarray
-    projection: Projection
+GAINS = (gains.restate(gains.GAINS["K"], unit="N.s/m", meaning="task-space feedback gain of "
+                       "tau = -J_hat^T K J_hat s"),
+         *gains.select("alpha", "beta", "Gamma_d"),
+         gains.restate(gains.GAINS["Gamma_k"], meaning="kinematic adaptation gain of "
+                       "ahat_k' = Gamma_k Y_k^T(q, qd) [(beta/alpha) dx' + dx]"),
+         gains.GAINS["projection"])
+TransposeJacobian = gains.parameters_type("TransposeJacobian", GAINS, __name__,
+                                          "Parameters of the transpose-Jacobian baseline.")
 
 
 @jit
@@ -54,25 +48,11 @@ def kernel(p, theta, y, r, h, u, theta_next, diag):
 register_law(TransposeJacobian, kernel)
 
 
-def make_params(model, *, K, alpha, beta, Gamma_d, Gamma_k,
-                projection=None) -> TransposeJacobian:
-    """The baseline's parameters for ``model``; scalar gains mean multiples of I."""
-    return TransposeJacobian(
-        model.token,
-        checks.gain("K", K, model.n),
-        checks.positive("alpha", alpha),
-        checks.unit_interval("beta", beta),
-        checks.gain("Gamma_d", Gamma_d, model.n_ad, semi=True),
-        checks.gain("Gamma_k", Gamma_k, model.n_ak, semi=True),
-        checks.projection(model, projection),
-    )
-
-
 SPEC = LawSpec(
     name="transpose_jacobian",
     title="Adaptive transpose-Jacobian baseline (Cheah et al. 2006)",
     equations="(6), (7), (8), (12); tau = -J_hat^T K J_hat s + Y_d ahat_d",
     command="torque",
-    make_params=make_params,
-    gains=("K", "alpha", "beta", "Gamma_d", "Gamma_k", "projection"),
+    params_type=TransposeJacobian,
+    gains=GAINS,
 )

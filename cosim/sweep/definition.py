@@ -245,7 +245,7 @@ def _check_key(base: scenarios.Scenario, key: str, ref: str, fail) -> None:
     elif head == "plant" and len(rest) == 1:
         known = rest[0] in scenarios.PLANT_KEYS - {"parameters"}
     elif head == "law" and len(rest) == 1:
-        known = rest[0] == "name" or rest[0] in base.law.gains
+        known = rest[0] == "name" or rest[0] in base.law.gain_names
     elif head == "trajectory" and len(rest) == 1:
         fields = {f.name for f in dataclasses.fields(type(base.trajectory))}
         known = rest[0] == "kind" or rest[0] in fields

@@ -183,7 +183,7 @@ def test_non_finite_measurement_gives_non_finite_status():
     ("K", [[30, 1], [0, 30]], "symmetric"),
     ("K", -1.0, "positive definite"),
     ("K", [1, 2, 3], "expected 2 diagonal entries, got 3"),
-    ("alpha", 0.0, "positive"),
+    ("alpha", 0.0, "expected a number > 0"),
     ("beta", 1.5, r"\[0, 1\]"),
     ("Gamma_d", np.ones((3, 3)), "4x4"),
     ("Gamma_k", "fast", "expected a number"),

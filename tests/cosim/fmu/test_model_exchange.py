@@ -54,8 +54,8 @@ def test_asking_co_simulation_of_a_model_exchange_only_fmu_names_the_key(test_fm
 
 
 def test_unknown_interface_is_refused_by_the_scenario_check():
-    with pytest.raises(ScenarioError, match=r"plant.interface: expected one of \['auto', "
-                                            r"'CoSimulation', 'ModelExchange'\], got 'ME'"):
+    with pytest.raises(ScenarioError, match=r"plant.interface: unknown 'ME'; expected one of "
+                                            r'"auto", "CoSimulation", "ModelExchange"'):
         api.load_scenario("controller1", {"plant.interface": "ME"})
 
 

@@ -1,0 +1,112 @@
+"""The gains of the paper's laws, declared once: meaning, unit, the values each takes.
+
+Every law takes a subset of :data:`GAINS` (a law whose gain means something else, such as
+the transpose-Jacobian baseline's task-space K, restates it with :func:`restate`). A law's
+parameters are a NamedTuple made by :func:`parameters_type`: the robot token, then one field
+per gain in the law's order, so that one definition gives the parameter type, the checks of
+:func:`build` and the scenario keys of docs/scenario-keys.md.
+
+Sizes: n joints (= task coordinates), p_d dynamic and p_k kinematic parameters; a matrix
+gain is given as a number (that multiple of the identity), a list (the diagonal) or a list
+of rows.
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+from typing import Any, Mapping
+
+from controller.laws import checks
+from robocosim.keys import REQUIRED, Fail, Key, Kind, Number
+
+
+@dataclasses.dataclass(frozen=True)
+class Matrix(Kind):
+    """A symmetric positive (semi)definite gain of size ``size`` (a context name)."""
+
+    size: str
+    semi: bool = False
+
+    def describe(self, ctx=None) -> str:
+        size = (ctx or {}).get(self.size, self.size)
+        kind = "positive semidefinite" if self.semi else "positive definite"
+        return f"a number, {size} numbers or a {size} x {size} {kind} matrix"
+
+    def parse(self, value, ctx):
+        return checks.matrix(value, ctx[self.size], semi=self.semi)
+
+
+@dataclasses.dataclass(frozen=True)
+class ProjectionTable(Kind):
+    """The Remark 4 projection: a table with lower, upper (p_k each) and det_floor."""
+
+    def describe(self, ctx=None) -> str:
+        return "a table {lower = [...], upper = [...], det_floor = number}"
+
+    def parse(self, value, ctx):
+        return checks.projection(ctx["p_k"], value)
+
+
+#: Every gain a law of the paper takes.
+GAINS: dict[str, Key] = {g.name: g for g in (
+    Key("K", Matrix("n"), "joint-space feedback gain of (11)", "N.m.s/rad"),
+    Key("lambda_c", Number(positive=True), "feedback rate of K = lambda_c M_hat(q), (21)",
+        "1/s"),
+    Key("alpha", Number(positive=True), "task-space error gain of the reference velocity, "
+        "(6) or (a8)", "1/s"),
+    Key("beta", Number(minimum=0.0, maximum=1.0), "weight of the velocity error in the "
+        "kinematic adaptation (13)"),
+    Key("Gamma_d", Matrix("p_d", semi=True), "dynamic adaptation gain of (12) or (22); 0 "
+        "turns the adaptation off"),
+    Key("Gamma_k", Matrix("p_k", semi=True), "kinematic adaptation gain of (13) or (a10); 0 "
+        "turns the adaptation off"),
+    Key("projection", ProjectionTable(), "Remark 4 projection of ahat_k: a box and a floor on "
+        "|det J_hat| (absent: off, as in the paper)", default=None, default_text="off"),
+)}
+
+
+def select(*names: str) -> tuple[Key, ...]:
+    """The declarations of ``names``, in that order."""
+    return tuple(GAINS[name] for name in names)
+
+
+def restate(key: Key, **changes: Any) -> Key:
+    """``key`` with another meaning or unit for one law."""
+    return dataclasses.replace(key, **changes)
+
+
+def parameters_type(name: str, gains: tuple[Key, ...], module: str, doc: str):
+    """The NamedTuple of a law's parameters: ``robot``, then one field per gain."""
+    cls = collections.namedtuple(name, ["robot", *(g.name for g in gains)], module=module)
+    lines = [f"    {g.name}: {g.meaning}" + (f" ({g.unit})" if g.unit else "") for g in gains]
+    cls.__doc__ = f"{doc}\n\n    robot: the robot token\n" + "\n".join(lines)
+    return cls
+
+
+def sizes(model) -> dict[str, int]:
+    """The context of a model's gain sizes: n, p_d, p_k."""
+    return {"n": model.n, "p_d": model.n_ad, "p_k": model.n_ak}
+
+
+def build(params_type, gains: tuple[Key, ...], model, values: Mapping[str, Any], fail: Fail):
+    """The law's parameters for ``model`` from the gain ``values``; ``fail(key, message)``
+    is called for an unknown, missing or bad gain."""
+    for name in values:
+        if name not in params_type._fields[1:]:
+            fail(name, f"not a gain of this law; expected some of "
+                       f"{[g.name for g in gains]}")
+    ctx = sizes(model)
+    checked = [g.read(values, fail, "", ctx) for g in gains]
+    return params_type(model.token, *(checks.projection(model.n_ak, None)
+                                      if g.name == "projection" and v is None else v
+                                      for g, v in zip(gains, checked)))
+
+
+def required(gains: tuple[Key, ...]) -> list[str]:
+    return [g.name for g in gains if g.default is REQUIRED]
+
+
+def raise_value_error(key: str, message: str):
+    """The ``fail`` of :func:`build` for Python callers: ValueError naming the gain."""
+    raise ValueError(f"gain {key}: {message}")

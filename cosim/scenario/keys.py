@@ -1,0 +1,73 @@
+"""Every key of a scenario file, declared once: the validator reads through these, and
+docs/scenario-keys.md is generated from them (with the laws' gains of
+:mod:`controller.laws.gains` and the trajectory fields of :mod:`controller.trajectories`).
+"""
+
+from __future__ import annotations
+
+from controller import laws
+from robocosim.keys import Flag, Key, Number, Numbers, Table, Text
+
+#: Top-level keys (the tables [plant], [law], [trajectory], [initial], [limits] included).
+TOP: tuple[Key, ...] = (
+    Key("name", Text(), "the scenario's name; names the default run folder runs/NAME",
+        default=None, default_text="the file name"),
+    Key("description", Text(), "one line for the report", default=""),
+    Key("robot", Text(), "the robot model the law is written for", default="planar2r"),
+    Key("duration", Number(positive=True), "length of the run; a whole number of steps", "s"),
+    Key("step", Number(positive=True), "communication (sampling) period h; a whole multiple "
+        "of the FMU's solver_step", "s", default=0.005),
+    Key("start_time", Number(), "t_0, the time of the first row", "s", default=0.0),
+    Key("error_window", Numbers(2), "[start, end] of the error metrics, within the run", "s",
+        default=None, default_text="the last 40 % of the run"),
+    Key("plant", Table("plant keys"), "the plant FMU, its port map and parameters",
+        default={}),
+    Key("law", Table("law keys"), "the control law and its gains"),
+    Key("trajectory", Table("trajectory keys"), "the desired task-space trajectory"),
+    Key("initial", Table("initial-state keys"), "the initial state and estimates"),
+    Key("limits", Table("limit keys"), "divergence thresholds", default={}),
+)
+
+PLANT_INTERFACES = ("auto", "CoSimulation", "ModelExchange")
+
+#: Keys of [plant].
+PLANT: tuple[Key, ...] = (
+    Key("fmu", Text(), '"bundled" or the path of a plant FMU (relative to the scenario '
+        "file)", default="bundled"),
+    Key("fmi_version", Text(("2.0", "3.0")), "which build of the bundled plant", default="2.0"),
+    Key("ports", Text(), '"bundled" or the path of a port map (relative to the scenario '
+        "file)", default="bundled"),
+    Key("interface", Text(PLANT_INTERFACES), "the FMU interface to use; auto takes "
+        "Co-Simulation when the FMU has it", default=None, default_text='"auto"'),
+    Key("isolate", Flag(), "run the FMU in a worker process, so that a crash of its binary "
+        "ends the run as failed instead of ending robocosim", default=None,
+        default_text="false"),
+    Key("parameters", Table("FMU parameter values (numbers or booleans)"), "FMU parameter "
+        "overrides by variable name, e.g. tool_mass = 1.5", default={}),
+)
+
+#: Keys of [initial]; sizes from the robot model (n joints, p_d and p_k parameters).
+INITIAL: tuple[Key, ...] = (
+    Key("q", Numbers("n"), "joint angles at t_0", "rad"),
+    Key("qd", Numbers("n"), "joint velocities at t_0", "rad/s", default=None,
+        default_text="zeros"),
+    Key("ahat_d", Numbers("p_d"), "dynamic estimates ahat_d(0) (torque laws only)",
+        "robot's a_d units", default=None, default_text="zeros"),
+    Key("ahat_k", Numbers("p_k"), "kinematic estimates ahat_k(0)", "m"),
+)
+
+#: Keys of [limits]: beyond any of them the run ends as diverged.
+LIMITS: tuple[Key, ...] = (
+    Key("max_task_error_m", Number(positive=True), "|x - x_d| beyond which the run has "
+        "diverged", "m", default=10.0),
+    Key("max_joint_speed_rad_s", Number(positive=True), "|qd_i| beyond which the run has "
+        "diverged", "rad/s", default=1000.0),
+    Key("max_abs_command", Number(positive=True), "|u_i| beyond which the run has diverged "
+        "(never sent to the plant)", "N.m or rad/s", default=1.0e6),
+)
+
+LAW_NAME = Key("name", Text(tuple(laws.LAWS)), "the control law (its gains: below)")
+
+#: Keys holding file paths: relative to the scenario file in it, to the current folder when
+#: they come as overrides (``--set plant.fmu=my.fmu``).
+PATH_KEYS = ("plant.fmu", "plant.ports")
