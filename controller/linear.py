@@ -22,7 +22,7 @@ per axis, poles -alpha and -lambda_c (Theorem 3). Dropped: C s and J' s (second 
 the errors at fixed reference speed) and the motion of q, which makes J, M and hence the
 poles of the coupled laws drift along a run.
 
-The sampled loop follows the master's exchange order (DESIGN.md): y_k is sampled at t_k,
+The sampled loop follows the master's exchange order (docs/step-contract.md): y_k is sampled at t_k,
 the law computes u_k from it at once, u_k is held over [t_k, t_k + h]. The plant is
 discretised with a zero-order hold (``control.c2d(..., "zoh")``) and closed with the same
 static feedback, without extra delay: A_k = Phi - Gamma F. For torque laws the hold is on
@@ -45,7 +45,7 @@ VELOCITY_LAWS = ("velocity_controller1", "velocity_controller2")
 
 @dataclass(frozen=True)
 class Servo:
-    """The plant's joint-velocity servo, qdd = kv (u - qd) + ki int(u - qd) (PLANT.md).
+    """The plant's joint-velocity servo, qdd = kv (u - qd) + ki int(u - qd) (docs/plant.md).
 
     ``kv = None`` stands for an ideal velocity source (qd = u).
     """

@@ -137,6 +137,22 @@ class Text(Kind):
 
 
 @dataclass(frozen=True)
+class Strings(Kind):
+    """A non-empty list of strings, none repeated."""
+
+    def describe(self, ctx=None) -> str:
+        return "a non-empty list of strings"
+
+    def parse(self, value, ctx):
+        if (not isinstance(value, list) or not value
+                or not all(isinstance(v, str) for v in value)):
+            raise self.expected(value)
+        if len(set(value)) != len(value):
+            raise ValueError(f"lists a value twice: {value!r}")
+        return list(value)
+
+
+@dataclass(frozen=True)
 class Flag(Kind):
     """true or false."""
 

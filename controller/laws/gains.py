@@ -31,7 +31,7 @@ class Matrix(Kind):
     def describe(self, ctx=None) -> str:
         size = (ctx or {}).get(self.size, self.size)
         kind = "positive semidefinite" if self.semi else "positive definite"
-        return f"a number, {size} numbers or a {size} x {size} {kind} matrix"
+        return f"a number, {size} numbers or an {size} x {size} {kind} matrix"
 
     def parse(self, value, ctx):
         return checks.matrix(value, ctx[self.size], semi=self.semi)

@@ -1,4 +1,4 @@
-"""The paper's plant: a planar 2-DOF arm holding an unknown tool (PLANT.md, paper Sec. V).
+"""The paper's plant: a planar 2-DOF arm holding an unknown tool (docs/plant.md, paper Sec. V).
 
 Horizontal plane, no gravity. The task-space point x is the tip of a rigid tool fixed at the
 tip of link 2 and rotated by ``tool_angle`` from its axis. Both parameter vectors enter
@@ -148,7 +148,7 @@ PHYSICAL_DEFAULTS: Mapping[str, float] = {
 
 
 def parameters(p: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    """True (a_d, a_k) from the physical parameters of PLANT.md (SI units).
+    """True (a_d, a_k) from the physical parameters of docs/plant.md (SI units).
 
     The tool is a uniform rod of length ``tool_length`` whose centre of mass lies halfway
     along it; ``tool_inertia`` is about that centre.

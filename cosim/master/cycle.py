@@ -1,6 +1,6 @@
 """One communication step on the controller side, compiled: sample, law, record.
 
-The master's loop is, per step k (DESIGN.md):
+The master's loop is, per step k (docs/step-contract.md):
 
     plant.read()                                   y_k (FMU units)
     status = cycle(params, conv, theta, ..., row)  law step on y_k, r_k; record row k

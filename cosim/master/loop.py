@@ -1,4 +1,4 @@
-"""The co-simulation master: one fixed communication step at a time (DESIGN.md).
+"""The co-simulation master: one fixed communication step at a time (docs/step-contract.md).
 
     t_k = t0 + k h                      (integer step counter; never t += h)
     y_k = plant outputs at t_k

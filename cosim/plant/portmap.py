@@ -30,6 +30,7 @@ refused. A datum offset (an encoder zero) is the map's own ``offset``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
@@ -37,6 +38,7 @@ from typing import Mapping
 import numpy as np
 
 from robocosim.errors import PortMapError
+from robocosim.keys import Key, Kind, Table, Text, read_all, unknown
 from robocosim.tomlio import load_toml
 
 INPUTS = ("tau", "qd_cmd")
@@ -104,72 +106,131 @@ class PortMap:
         return out
 
 
-def _vector(where: str, key: str, value, n: int) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
-    if arr.size == 1:
-        arr = np.full(n, float(arr[0]))
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-        raise PortMapError(f"{where}.{key}: expected a finite number or {n} numbers, got {value!r}")
-    return arr
+@dataclass(frozen=True)
+class PerVariable(Kind):
+    """A number for every variable of the signal, or one number per variable."""
+
+    nonzero: bool = False
+
+    def describe(self, ctx=None) -> str:
+        what = "nonzero number" if self.nonzero else "number"
+        return f"a {what}, or a list of one per variable"
+
+    def parse(self, value, ctx):
+        items = value if isinstance(value, list) else [value]
+        n = ctx["variables"]
+        if (len(items) not in (1, n) or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                and (v != 0 or not self.nonzero) for v in items)):
+            raise ValueError(f"expected a finite {'nonzero ' if self.nonzero else ''}number "
+                             f"or {n} of them, got {value!r}")
+        return np.full(n, float(items[0])) if len(items) == 1 else np.asarray(items, float)
 
 
-def _port(source: str, name: str, spec) -> Port:
-    where = f"{source}: signals.{name}"
+@dataclass(frozen=True)
+class Names(Kind):
+    """A non-empty list of FMU variable names; ``length`` a context name or None."""
+
+    length: str | None = None
+
+    def describe(self, ctx=None) -> str:
+        size = (ctx or {}).get(self.length, self.length) if self.length else "one or more"
+        return f"a list of {size} FMU variable names"
+
+    def parse(self, value, ctx):
+        n = ctx.get(self.length) if self.length else None
+        if (not isinstance(value, list) or not value
+                or not all(isinstance(v, str) and v for v in value)
+                or (n is not None and len(value) != n)):
+            raise self.expected(value, ctx)
+        return tuple(value)
+
+
+#: Top-level keys of a port map file.
+TOP = (
+    Key("description", Text(), "one line for the reports", default=""),
+    Key("signals", Table("signal tables"), "[signals.NAME] for each signal below: which FMU "
+        "variables carry it, and in what units"),
+    Key("start", Table("start keys"), "FMU parameters that set the initial state",
+        default={}),
+    Key("parameters", Table("FMU parameter values"), "FMU parameter overrides the plant "
+        "always needs", default={}),
+    Key("modes", Table("[modes.torque], [modes.velocity]"), "FMU parameter overrides for the "
+        "laws of one command kind (e.g. a drive's mode switch)", default={}),
+)
+#: Keys of one [signals.NAME] table.
+SIGNAL = (
+    Key("variables", Names(), "the FMU variables, one per joint (= per task coordinate), "
+        "in order"),
+    Key("unit", Text(), "the unit the FMU must declare for them (checked)", default=None,
+        default_text="not checked"),
+    Key("scale", PerVariable(nonzero=True), "SI value = scale * FMU value + offset; must equal "
+        "the factor of the unit the FMU declares", default=1.0),
+    Key("offset", PerVariable(), "datum offset in SI (an encoder zero)", "SI unit of the "
+        "signal", default=0.0),
+)
+#: Keys of [start] (parameters that put the plant at initial.q and initial.qd; same scale
+#: and offset as the signal).
+START = (
+    Key("q", Names("n"), "parameters of the initial joint angles", default=None,
+        default_text="none (the FMU's own start values)"),
+    Key("qd", Names("n"), "parameters of the initial joint velocities", default=None,
+        default_text="none (the FMU's own start values)"),
+)
+#: The signals: name -> (direction, SI unit, meaning).
+SIGNALS = {
+    "tau": ("input", "N.m", "joint torques (torque laws)"),
+    "qd_cmd": ("input", "rad/s", "joint-velocity commands (velocity laws)"),
+    "q": ("output", "rad", "joint angles (encoders); required"),
+    "qd": ("output", "rad/s", "joint velocities; required"),
+    "x": ("output", "m", "task-space position (the sensor); required"),
+    "xd": ("output", "m/s", "task-space velocity; required"),
+}
+
+
+def _failer(source: str):
+    def fail(key: str, message: str):
+        raise PortMapError(f"{source}: {key}: {message}")
+    return fail
+
+
+def _port(name: str, spec, fail) -> Port:
+    where = f"signals.{name}."
     if not isinstance(spec, Mapping):
-        raise PortMapError(f"{where}: expected a table with 'variables', got {spec!r}")
-    unknown = set(spec) - {"variables", "scale", "offset", "unit"}
-    if unknown:
-        raise PortMapError(f"{where}: unknown key {sorted(unknown)}; expected variables, "
-                           f"scale, offset, unit")
-    names = spec.get("variables")
-    if not (isinstance(names, list) and names and all(isinstance(v, str) for v in names)):
-        raise PortMapError(f"{where}.variables: expected a list of variable names, got {names!r}")
-    scale = _vector(where, "scale", spec.get("scale", 1.0), len(names))
-    if np.any(scale == 0):
-        raise PortMapError(f"{where}.scale: expected nonzero factors, got {scale.tolist()}")
-    unit = spec.get("unit")
-    if unit is not None and not isinstance(unit, str):
-        raise PortMapError(f"{where}.unit: expected a unit string, got {unit!r}")
-    return Port(tuple(names), scale, _vector(where, "offset", spec.get("offset", 0.0),
-                                               len(names)), unit)
+        fail(f"signals.{name}", f"expected a table with 'variables', got {spec!r}")
+    unknown(spec, SIGNAL, fail, where)
+    names = SIGNAL[0].read(spec, fail, where)
+    ctx = {"variables": len(names)}
+    scale, unit, offset = (k.read(spec, fail, where, ctx) for k in (SIGNAL[2], SIGNAL[1],
+                                                                    SIGNAL[3]))
+    n = len(names)
+    return Port(names, np.broadcast_to(np.asarray(scale, float), (n,)).copy(),
+                np.broadcast_to(np.asarray(offset, float), (n,)).copy(), unit)
 
 
 def parse(data: Mapping, source: str) -> PortMap:
     """A :class:`PortMap` from a parsed TOML table; PortMapError names file and key."""
-    unknown = set(data) - {"description", "signals", "start", "parameters", "modes"}
-    if unknown:
-        raise PortMapError(f"{source}: unknown key {sorted(unknown)}; expected description, "
-                           f"signals, start, parameters, modes")
-    modes = data.get("modes", {})
-    if not (isinstance(modes, Mapping) and set(modes) <= {"torque", "velocity"}
-            and all(isinstance(v, Mapping) for v in modes.values())):
-        raise PortMapError(f"{source}: modes: expected [modes.torque] and/or [modes.velocity] "
-                           f"tables of parameter overrides, got {modes!r}")
-    raw = data.get("signals")
-    if not isinstance(raw, Mapping):
-        raise PortMapError(f"{source}: missing [signals] table")
-    bad = set(raw) - set(INPUTS) - set(OUTPUTS)
-    if bad:
-        raise PortMapError(f"{source}: unknown signal {sorted(bad)}; expected some of "
-                           f"{list(INPUTS + OUTPUTS)}")
+    fail = _failer(source)
+    top = read_all(data, TOP, fail)
+    modes = top["modes"]
+    unknown(modes, (), fail, "modes.", extra=("torque", "velocity"))
+    for mode, overrides in modes.items():
+        if not isinstance(overrides, Mapping):
+            fail(f"modes.{mode}", f"expected a table of parameter overrides, got {overrides!r}")
+    raw = top["signals"]
+    unknown(raw, (), fail, "signals.", extra=SIGNALS)
     missing = [name for name in OUTPUTS if name not in raw]
     if missing:
-        raise PortMapError(f"{source}: missing output signal(s) {missing}; q, qd, x, xd are "
-                           f"all required")
-    signals = {name: _port(source, name, spec) for name, spec in raw.items()}
+        fail("signals", f"missing output signal(s) {missing}; q, qd, x, xd are all required")
+    signals = {name: _port(name, spec, fail) for name, spec in raw.items()}
     sizes = {name: len(p.variables) for name, p in signals.items()}
     if len(set(sizes.values())) != 1:
-        raise PortMapError(f"{source}: signals have different sizes {sizes}; every signal has "
-                           f"one variable per joint (= per task coordinate)")
-    start = data.get("start", {})
-    for key, names in start.items():
-        if key not in ("q", "qd") or not (isinstance(names, list) and
-                                          len(names) == sizes["q"]):
-            raise PortMapError(f"{source}: start.{key}: expected q or qd with {sizes['q']} "
-                               f"parameter names, got {names!r}")
-    return PortMap(source, signals, {k: tuple(v) for k, v in start.items()},
-                   dict(data.get("parameters", {})), {k: dict(v) for k, v in modes.items()},
-                   str(data.get("description", "")))
+        fail("signals", f"signals have different sizes {sizes}; every signal has one "
+                        f"variable per joint (= per task coordinate)")
+    start = read_all(top["start"], START, fail, "start.", {"n": sizes["q"]})
+    return PortMap(source, signals, {k: v for k, v in start.items() if v is not None},
+                   dict(top["parameters"]), {k: dict(v) for k, v in modes.items()},
+                   top["description"])
 
 
 def load(path: str | Path | None = None) -> PortMap:

@@ -52,10 +52,31 @@ from typing import Any
 from cosim import scenario as scenarios
 from cosim.sweep import draws
 from robocosim.errors import ScenarioError, SweepError
+from robocosim.keys import Key, Number, Strings, Table, Text, read_all
 from robocosim.tomlio import load_toml, locate_toml
 
 BUNDLED_DIR = Path(__file__).resolve().parent / "bundled"
-TOP_KEYS = {"name", "description", "base", "bases", "set", "grid", "random"}
+#: Top-level keys of a sweep file (docs/sweep-keys.md).
+TOP = (
+    Key("name", Text(), "the sweep's name; names the default folder runs/NAME",
+        default=None, default_text="the file name"),
+    Key("description", Text(), "one line for the report", default=""),
+    Key("base", Text(), "the base scenario: a bundled name or a .toml path relative to the "
+        "sweep file (exactly one of base and bases)", default=None, default_text="none"),
+    Key("bases", Strings(), "several base scenarios, each getting every variation",
+        default=None, default_text="none"),
+    Key("set", Table("dotted scenario keys and their values"), "overrides of every member",
+        default={}),
+    Key("grid", Table("dotted scenario keys and lists of values"), "every combination of "
+        "these values (Cartesian product in file order)", default={}),
+    Key("random", Table("seed, samples and dotted scenario keys with distributions"),
+        "seeded random variations (below)", default={}),
+)
+#: Keys of [random] besides the varied ones.
+RANDOM = (
+    Key("seed", Number(integer=True, minimum=0), "seed of every key's own random stream"),
+    Key("samples", Number(integer=True, minimum=1), "number of draws per base and grid point"),
+)
 
 
 @dataclass(frozen=True)
@@ -119,18 +140,13 @@ def load(name_or_path: str | Path) -> Sweep:
 def expand(raw: dict, source: str, base_dir: Path, text: str = "") -> Sweep:
     """Check the parsed sweep ``raw`` and list its members."""
     fail = _failer(source)
-    unknown = set(raw) - TOP_KEYS
-    if unknown:
-        fail(sorted(unknown)[0], f"unknown key; expected some of {sorted(TOP_KEYS)}")
-    name = raw.get("name", Path(source).stem)
-    description = raw.get("description", "")
-    for key, value in (("name", name), ("description", description)):
-        if not isinstance(value, str):
-            fail(key, f"expected a string, got {value!r}")
-    refs = _base_refs(raw, base_dir, fail)
-    fixed = _paths(_table(raw, "set", fail), base_dir)
-    grid = _grid(_table(raw, "grid", fail), base_dir, fail)
-    seed, samples, dists = _random(_table(raw, "random", fail), fail)
+    top = read_all(raw, TOP, fail)
+    name = top["name"] if top["name"] is not None else Path(source).stem
+    description = top["description"]
+    refs = _base_refs(top, base_dir, fail)
+    fixed = _paths(top["set"], base_dir)
+    grid = _grid(top["grid"], base_dir, fail)
+    seed, samples, dists = _random(top["random"], fail)
     _no_repeats(fixed, grid, dists, fail)
     bases = [_load_base(ref, fixed, fail) for ref in refs]
     for ref, base in zip(refs, bases):
@@ -147,20 +163,12 @@ def _failer(source: str):
     return fail
 
 
-def _table(raw: dict, key: str, fail) -> dict:
-    value = raw.get(key, {})
-    if not isinstance(value, dict):
-        fail(key, f"expected a table ([{key}]), got {value!r}")
-    return value
-
-
-def _base_refs(raw: dict, base_dir: Path, fail) -> list[str]:
-    if ("base" in raw) == ("bases" in raw):
+def _base_refs(top: dict, base_dir: Path, fail) -> list[str]:
+    if (top["base"] is None) == (top["bases"] is None):
         fail("base", "expected exactly one of base = \"NAME\" and bases = [\"NAME\", ...]")
-    refs = [raw["base"]] if "base" in raw else raw["bases"]
-    key = "base" if "base" in raw else "bases"
-    if (not isinstance(refs, list) or not refs
-            or not all(isinstance(r, str) and r for r in refs)):
+    refs = [top["base"]] if top["base"] is not None else top["bases"]
+    key = "base" if top["base"] is not None else "bases"
+    if not all(refs):
         fail(key, f"expected a scenario name or path (bases: a non-empty list), got {refs!r}")
     if len(set(refs)) != len(refs):
         fail(key, f"lists a base twice: {refs!r}")
@@ -199,11 +207,7 @@ def _random(table: dict, fail):
     specs = {k: v for k, v in table.items() if k not in ("seed", "samples")}
     if not table:
         return None, 1, {}
-    for key in ("seed", "samples"):
-        value = table.get(key)
-        low = 0 if key == "seed" else 1
-        if isinstance(value, bool) or not isinstance(value, int) or value < low:
-            fail(f"random.{key}", f"expected an integer >= {low}, got {value!r}")
+    seed, samples = (k.read(table, fail, "random.") for k in RANDOM)
     if not specs:
         fail("random", "no key to vary; expected at least one \"KEY\" = {uniform = [lo, hi]}"
                        " or the like")
@@ -214,7 +218,7 @@ def _random(table: dict, fail):
         except ValueError as exc:
             where, _, message = str(exc).partition(": ")
             fail(where, message)
-    return table["seed"], table["samples"], dists
+    return seed, samples, dists
 
 
 def _no_repeats(fixed: dict, grid: dict, dists: dict, fail) -> None:

@@ -27,7 +27,33 @@ from typing import Any
 
 import numpy as np
 
-KINDS = ("uniform", "log_uniform", "normal", "around", "choice")
+from robocosim.keys import Key, Kind
+
+
+@dataclass(frozen=True)
+class Form(Kind):
+    """How one distribution is written (parsed by :func:`parse`, described here)."""
+
+    text: str = ""
+
+    def describe(self, ctx=None) -> str:
+        return self.text
+
+
+#: The distributions of a varied key, ``"KEY" = {FORM = ...}`` (docs/sweep-keys.md).
+FORMS = (
+    Key("uniform", Form("[lo, hi]"), "uniform in [lo, hi], lo <= hi", default=None,
+        default_text="-"),
+    Key("log_uniform", Form("[lo, hi]"), "log-uniform in [lo, hi], 0 < lo <= hi",
+        default=None, default_text="-"),
+    Key("normal", Form("[mean, std]"), "normal, std >= 0", default=None, default_text="-"),
+    Key("around", Form("c, with plus_minus = d"), "uniform in [c - d, c + d], d >= 0; "
+        "plus_minus alone centres on the base scenario's own value", default=None,
+        default_text="the base's value"),
+    Key("choice", Form("[v1, v2, ...]"), "one of the values, each equally likely",
+        default=None, default_text="-"),
+)
+KINDS = tuple(k.name for k in FORMS)
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-/* Planar2R: the paper's planar 2-DOF arm holding an unknown tool (PLANT.md). */
+/* Planar2R: the paper's planar 2-DOF arm holding an unknown tool (docs/plant.md). */
 #ifndef CONFIG_H
 #define CONFIG_H
 

@@ -1,4 +1,4 @@
-/* Planar2R equations (PLANT.md): M(q) qdd + C(q, qd) qd = tau - diag(damping) qd.
+/* Planar2R equations (docs/plant.md): M(q) qdd + C(q, qd) qd = tau - diag(damping) qd.
  *
  * The arithmetic follows controller/robots/planar2r.py (parameters, inertia, coriolis,
  * fkine, jacobian) operation by operation, so that fmus/twin.py agrees to rounding. */

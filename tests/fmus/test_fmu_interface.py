@@ -1,4 +1,4 @@
-"""The plant FMU's interface: exactly PLANT.md's table, valid XML, XML and binary agree."""
+"""The plant FMU's interface: exactly the table of docs/plant.md, valid XML, XML and binary agree."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from fmpy.validation import validate_fmu
 from fmus.build import fmi_headers
 from tests.fmus.harness import Plant
 
-# PLANT.md, "The plant FMU's interface", transcribed: name -> (causality, unit, start).
+# docs/plant.md, "The FMU's interface", transcribed: name -> (causality, unit, start).
 PLANT_TABLE = {
     "tau1": ("input", "N.m", 0.0), "tau2": ("input", "N.m", 0.0),
     "qd1_cmd": ("input", "rad/s", 0.0), "qd2_cmd": ("input", "rad/s", 0.0),

@@ -15,7 +15,7 @@ from robocosim.runfolder import RunFolder
 
 def python_loop(sc, duration):
     """The paper's loop written out in plain Python: the Python twin as the plant and the
-    law's pure ``step``; the same exchange order as DESIGN.md, nothing shared with the master
+    law's pure ``step``; the same exchange order as docs/step-contract.md, nothing shared with the master
     but the law itself."""
     twin = Planar2RTwin({**sc.plant["parameters"], "q1_start": sc.q0[0], "q2_start": sc.q0[1],
                          "qd1_start": sc.qd0[0], "qd2_start": sc.qd0[1],

@@ -1,7 +1,7 @@
 /* VendorArm equations: unit conversion around the bundled plant's (fmus/Planar2R/model.c).
  *
  * angle_1 = q1 [deg], angle_2 = q2 - 90 deg [deg], speeds in deg/s, tool tip in mm and
- * mm/s, torques in N.mm. The link geometry is fixed (PLANT.md); the payload (tool) is a
+ * mm/s, torques in N.mm. The link geometry is fixed (docs/plant.md); the payload (tool) is a
  * parameter in vendor units. */
 #include <math.h>
 

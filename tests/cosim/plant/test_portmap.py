@@ -1,0 +1,59 @@
+"""Port-map files: the bundled map parses; every malformed key is named with what was expected."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from cosim.plant import portmap
+from robocosim.errors import PortMapError
+from robocosim.tomlio import load_toml
+
+
+def bundled() -> dict:
+    return load_toml(portmap.BUNDLED, PortMapError)
+
+
+def test_bundled_map_has_every_signal_with_si_scaling():
+    ports = portmap.parse(bundled(), "bundled")
+    assert set(ports.signals) == set(portmap.SIGNALS)
+    assert ports.start == {"q": ("q1_start", "q2_start"), "qd": ("qd1_start", "qd2_start")}
+    assert np.all(ports.output_scaling()[0] == 1.0) and np.all(ports.output_scaling()[1] == 0)
+    assert ports.parameters_for("velocity") == {"input_mode": 1}
+
+
+def edited(path: list[str], value) -> dict:
+    data = copy.deepcopy(bundled())
+    node = data
+    for part in path[:-1]:
+        node = node[part]
+    if value is KeyError:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return data
+
+
+@pytest.mark.parametrize("path, value, match", [
+    (["colour"], 1, r"colour: unknown key; expected one of"),
+    (["signals", "torque"], {"variables": ["a", "b"]}, r"signals.torque: unknown key"),
+    (["signals", "q", "variables"], "q1", r"signals.q.variables: expected a list of one or "
+                                          r"more FMU variable names, got the string 'q1'"),
+    (["signals", "q", "scale"], 0.0, r"signals.q.scale: expected a finite nonzero number"),
+    (["signals", "q", "offset"], [0.0, 0.0, 0.0], r"signals.q.offset: expected a finite "
+                                                  r"number or 2 of them"),
+    (["signals", "q", "unit"], 3, r"signals.q.unit: expected a string, got 3"),
+    (["signals", "q", "gain"], 3, r"signals.q.gain: unknown key"),
+    (["signals", "xd"], KeyError, r"signals: missing output signal\(s\) \['xd'\]"),
+    (["signals", "x", "variables"], ["x1"], r"signals: signals have different sizes"),
+    (["start", "q"], ["q1_start"], r"start.q: expected a list of 2 FMU variable names"),
+    (["start", "x"], ["a", "b"], r"start.x: unknown key"),
+    (["modes", "servo"], {"input_mode": 1}, r"modes.servo: unknown key"),
+    (["modes", "velocity"], 1, r"modes.velocity: expected a table of parameter overrides"),
+    (["description"], 7, r"description: expected a string"),
+])
+def test_bad_port_map_names_the_key(path, value, match):
+    with pytest.raises(PortMapError, match=r"^edited.toml: " + match):
+        portmap.parse(edited(path, value), "edited.toml")
