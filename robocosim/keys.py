@@ -13,6 +13,7 @@ size from a *context* mapping passed to :meth:`Key.read` (``{"n": 2, "p_k": 3}``
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable, Mapping, NoReturn
 
@@ -134,6 +135,28 @@ class Text(Kind):
         if not isinstance(value, str):
             raise self.expected(value)
         return value
+
+
+@dataclass(frozen=True)
+class PlainName(Kind):
+    """A name that is safe as one component of a path (it names a folder): 1 to
+    :attr:`longest` letters, digits, '_', '-' or '.', starting with a letter or a digit, so
+    that it can be neither '..', nor hidden, nor absolute, nor hold a folder separator."""
+
+    longest: int = 100
+
+    def describe(self, ctx=None) -> str:
+        return (f"a plain name (1 to {self.longest} letters, digits, '_', '-' or '.', "
+                f"starting with a letter or a digit)")
+
+    def parse(self, value, ctx):
+        if not (isinstance(value, str) and len(value) <= self.longest
+                and _PLAIN.fullmatch(value)):
+            raise self.expected(value)
+        return value
+
+
+_PLAIN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*", re.ASCII)
 
 
 @dataclass(frozen=True)

@@ -24,12 +24,18 @@ def locate(name_or_path: str | Path) -> Path:
     return locate_toml(name_or_path, BUNDLED_DIR, "scenario", ScenarioError)
 
 
-def load(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
-    """Load, override (``{"law.K": 50}``) and check a scenario."""
+def load(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None, *,
+         label: str = "--set") -> Scenario:
+    """Load, override (``{"law.K": 50}``) and check a scenario.
+
+    An error in a key that an override set names the override (``--set law.K=nan: law.K:
+    ...``, ``label`` being how the caller's user wrote it) instead of the file.
+    """
     path = locate(name_or_path)
     raw = load_toml(path, ScenarioError)
-    raw.setdefault("name", path.stem)
-    return resolve(apply_overrides(raw, overrides or {}, str(path)), str(path), path.parent)
+    overrides = dict(overrides or {})
+    return resolve(apply_overrides(raw, overrides, str(path)), str(path), path.parent,
+                   default_name=path.stem, overrides=overrides, label=label)
 
 
 def loads(text: str, source: str = "<string>", base_dir: Path | None = None) -> Scenario:

@@ -6,12 +6,15 @@ docs/scenario-keys.md is generated from them (with the laws' gains of
 from __future__ import annotations
 
 from controller import laws
-from robocosim.keys import Flag, Key, Number, Numbers, Table, Text
+from robocosim.keys import Flag, Key, Number, Numbers, PlainName, Table, Text
+
+#: The scenario's name: one component of a path, since it names the default run folder.
+NAME = Key("name", PlainName(), "the scenario's name; names the default run folder runs/NAME "
+           "(write elsewhere with --out)", default=None, default_text="the file name")
 
 #: Top-level keys (the tables [plant], [law], [trajectory], [initial], [limits] included).
 TOP: tuple[Key, ...] = (
-    Key("name", Text(), "the scenario's name; names the default run folder runs/NAME",
-        default=None, default_text="the file name"),
+    NAME,
     Key("description", Text(), "one line for the report", default=""),
     Key("robot", Text(), "the robot model the law is written for", default="planar2r"),
     Key("duration", Number(positive=True), "length of the run; a whole number of steps", "s"),

@@ -8,6 +8,7 @@ says. Every error names the file, the key and what was expected (:class:`Scenari
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 from typing import Any, Mapping
@@ -21,17 +22,49 @@ from robocosim.errors import ScenarioError
 from robocosim.keys import read_all, unknown
 
 
-def _failer(source: str):
+def _failer(source: str, overrides: Mapping[str, Any] | None = None, label: str = "--set"):
+    """``fail(key, message)``: raise naming the override that set ``key``, else the file."""
+    overrides = overrides or {}
+
     def fail(key: str, message: str):
-        raise ScenarioError(f"{source}: {key}: {message}")
+        origin = override_of(key, overrides)
+        where = source if origin is None else f"{label} {origin}={show(overrides[origin])}"
+        raise ScenarioError(f"{where}: {key}: {message}")
     return fail
 
 
-def resolve(raw: Mapping, source: str, base_dir: Path) -> Scenario:
-    """Check ``raw`` completely and fill in its defaults."""
-    fail = _failer(source)
+def override_of(key: str, overrides: Mapping[str, Any]) -> str | None:
+    """The override that set ``key`` (itself, a table holding it, or a key inside it)."""
+    for name in overrides:
+        if key == name or key.startswith(name + ".") or name.startswith(key + "."):
+            return name
+    return None
+
+
+def show(value: Any) -> str:
+    """A value as it is written on the command line (TOML, strings bare)."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, list):
+        return "[" + ", ".join(json.dumps(v) if isinstance(v, str) else show(v)
+                               for v in value) + "]"
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    return repr(value)
+
+
+def resolve(raw: Mapping, source: str, base_dir: Path, *, default_name: str | None = None,
+            overrides: Mapping[str, Any] | None = None, label: str = "--set") -> Scenario:
+    """Check ``raw`` completely and fill in its defaults.
+
+    ``default_name`` (the file's stem) names a scenario without ``name``; ``overrides`` are
+    the dotted keys that were set on top of the file, named in errors about them.
+    """
+    fail = _failer(source, overrides, label)
     top = read_all(raw, keys.TOP, fail)
-    data: dict[str, Any] = {"name": top["name"] if top["name"] is not None else "scenario",
+    data: dict[str, Any] = {"name": _name(top["name"], default_name, fail),
                             "description": top["description"], "robot": top["robot"]}
     try:
         model = robots.get(data["robot"])
@@ -47,6 +80,17 @@ def resolve(raw: Mapping, source: str, base_dir: Path) -> Scenario:
     data["limits"] = read_all(top["limits"], keys.LIMITS, fail, "limits.")
     return Scenario(source, Path(base_dir), data, model, spec, params, trajectory, theta0, q0,
                     qd0)
+
+
+def _name(name: str | None, default: str | None, fail) -> str:
+    if name is not None:
+        return name
+    if default is None:
+        return "scenario"
+    try:
+        return keys.NAME.kind.parse(default, {})
+    except ValueError as exc:
+        fail("name", f"{exc} (the file name); set name = ... in the file")
 
 
 def _timing(top: dict, raw: Mapping, data: dict, fail) -> None:

@@ -52,14 +52,14 @@ from typing import Any
 from cosim import scenario as scenarios
 from cosim.sweep import draws
 from robocosim.errors import ScenarioError, SweepError
-from robocosim.keys import Key, Number, Strings, Table, Text, read_all
+from robocosim.keys import Key, Number, PlainName, Strings, Table, Text, read_all
 from robocosim.tomlio import load_toml, locate_toml
 
 BUNDLED_DIR = Path(__file__).resolve().parent / "bundled"
 #: Top-level keys of a sweep file (docs/sweep-keys.md).
 TOP = (
-    Key("name", Text(), "the sweep's name; names the default folder runs/NAME",
-        default=None, default_text="the file name"),
+    Key("name", PlainName(), "the sweep's name; names the default folder runs/NAME (write "
+        "elsewhere with --out)", default=None, default_text="the file name"),
     Key("description", Text(), "one line for the report", default=""),
     Key("base", Text(), "the base scenario: a bundled name or a .toml path relative to the "
         "sweep file (exactly one of base and bases)", default=None, default_text="none"),
@@ -141,7 +141,7 @@ def expand(raw: dict, source: str, base_dir: Path, text: str = "") -> Sweep:
     """Check the parsed sweep ``raw`` and list its members."""
     fail = _failer(source)
     top = read_all(raw, TOP, fail)
-    name = top["name"] if top["name"] is not None else Path(source).stem
+    name = top["name"] if top["name"] is not None else _stem_name(source, fail)
     description = top["description"]
     refs = _base_refs(top, base_dir, fail)
     fixed = _paths(top["set"], base_dir)
@@ -155,6 +155,13 @@ def expand(raw: dict, source: str, base_dir: Path, text: str = "") -> Sweep:
     members = _members(refs, bases, fixed, grid, seed, samples, dists, fail)
     return Sweep(name, description, source, text, tuple(grid), tuple(dists), seed,
                  tuple(members))
+
+
+def _stem_name(source: str, fail) -> str:
+    try:
+        return TOP[0].kind.parse(Path(source).stem, {})
+    except ValueError as exc:
+        fail("name", f"{exc} (the file name); set name = ... in the file")
 
 
 def _failer(source: str):
@@ -235,7 +242,7 @@ def _load_base(ref: str, fixed: dict, fail) -> scenarios.Scenario:
     except ScenarioError as exc:
         fail("base", f"the base scenario {ref} is not valid: {exc}")
     try:
-        return scenarios.load(ref, fixed)
+        return scenarios.load(ref, fixed, label="[set]")
     except ScenarioError as exc:
         fail("set", f"the base scenario {ref} with [set] is not valid: {exc}")
 
