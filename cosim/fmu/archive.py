@@ -1,20 +1,22 @@
 """Opening an FMU archive safely: reading its description without loading its binary,
 hashing it, and extracting it into a private temporary folder.
+
+The archive is untrusted: :mod:`cosim.fmu.zipsafe` bounds what it may declare and expand
+to, :mod:`cosim.fmu.xmlsafe` what its XML may hold, :mod:`cosim.fmu.scratch` owns the
+extraction folders.
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
-import shutil
-import stat
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
 from fmpy import platform, platform_tuple, read_model_description
 
+from cosim.fmu import scratch, xmlsafe, zipsafe
 from robocosim.errors import FmuOpenError as FmuError
 
 
@@ -92,58 +94,40 @@ def sha256_of(path: Path) -> str:
     return digest.hexdigest()
 
 
-def _open_zip(path: Path) -> zipfile.ZipFile:
-    if not path.is_file():
-        raise FmuError("no such file (expected an .fmu archive)", fmu=str(path))
-    try:
-        archive = zipfile.ZipFile(path)
-        bad = archive.testzip()
-    except (zipfile.BadZipFile, OSError, EOFError) as exc:
-        raise FmuError(f"not a readable zip archive ({exc}); expected an FMU (a zip with "
-                       f"modelDescription.xml)", fmu=path.name) from None
-    if bad is not None:
-        raise FmuError(f"archive member {bad!r} is corrupt (CRC mismatch)", fmu=path.name)
-    return archive
-
-
-def _unsafe_member(info: zipfile.ZipInfo) -> str | None:
-    """Why extracting ``info`` could write outside the target folder, or None."""
-    name = info.filename.replace("\\", "/")
-    pure = PurePosixPath(name)
-    if pure.is_absolute() or (len(name) > 1 and name[1] == ":"):
-        return "is an absolute path"
-    if ".." in pure.parts:
-        return "climbs out of the archive with '..'"
-    mode = info.external_attr >> 16
-    if stat.S_ISLNK(mode):
-        return "is a symbolic link"
-    return None
-
-
 def read_info(path: str | os.PathLike) -> FmuInfo:
     """Read an FMU's description (the XML only: its binary is not loaded).
+
+    The archive and its XML are checked first (:mod:`cosim.fmu.zipsafe`,
+    :mod:`cosim.fmu.xmlsafe`); fmpy then reads the very bytes that were checked.
 
     Raises
     ------
     FmuError
-        The file is missing, not a zip, has an unsafe or corrupt member, or its
-        modelDescription.xml is missing or invalid.
+        The file is missing, not a zip, beyond a bound, has an unsafe or corrupt member, or
+        its modelDescription.xml is missing, unsafe or invalid.
     """
     path = Path(path).resolve()
-    with _open_zip(path) as archive:
-        names = archive.namelist()
-        for member in archive.infolist():
-            why = _unsafe_member(member)
-            if why:
-                raise FmuError(f"archive member {member.filename!r} {why}; refusing to open it",
-                               fmu=path.name)
-    if "modelDescription.xml" not in names:
-        raise FmuError("no modelDescription.xml at the root of the archive", fmu=path.name)
+    xml, names = _checked_xml(path)
     try:
-        md = read_model_description(str(path), validate=False)
+        md = read_model_description(xmlsafe.as_archive(xml), validate=False)
     except Exception as exc:  # fmpy raises plain exceptions for malformed XML
         raise FmuError(f"modelDescription.xml is invalid: {exc}", fmu=path.name) from None
     return _info_from(path, md, tuple(names))
+
+
+def _checked_xml(path: Path) -> tuple[bytes, list[str]]:
+    """modelDescription.xml of ``path``, checked, and the archive's member names; every
+    member is inflated once to check its size and CRC."""
+    with zipsafe.open_archive(path) as archive:
+        names = archive.namelist()
+        if xmlsafe.NAME not in names:
+            raise FmuError("no modelDescription.xml at the root of the archive", fmu=path.name)
+        xml = zipsafe.read_member(archive, xmlsafe.NAME, xmlsafe.MAX_XML_BYTES, path.name)
+        xmlsafe.check(xml, path.name)
+        for member in archive.infolist():
+            if member.filename != xmlsafe.NAME:
+                zipsafe.inflate(archive, member, path.name)
+    return xml, names
 
 
 _BASE = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
@@ -192,26 +176,35 @@ def _info_from(path: Path, md, members: tuple[str, ...] = ()) -> FmuInfo:
 def extract(info: FmuInfo) -> Path:
     """Extract the FMU into a new private temporary folder (mode 0700) and return it.
 
-    Every member was checked by :func:`read_info`; they are checked again here, since the
-    file may have changed in between. The caller removes the folder (:func:`remove`).
+    Every member was checked by :func:`read_info`; the archive is checked again here, since
+    the file may have changed in between, and each member is written through the bounded
+    :func:`cosim.fmu.zipsafe.inflate`. The caller removes the folder (:func:`remove`); see
+    :mod:`cosim.fmu.scratch` for the folders of processes that died.
     """
-    target = Path(tempfile.mkdtemp(prefix=f"robocosim-{info.path.stem}-"))
+    target = scratch.new_folder(info.path.stem)
     try:
-        with _open_zip(info.path) as archive:
+        with zipsafe.open_archive(info.path) as archive:
             for member in archive.infolist():
-                why = _unsafe_member(member)
-                if why:
-                    raise FmuError(f"archive member {member.filename!r} {why}; refusing to "
-                                   f"extract it", fmu=info.name)
-                archive.extract(member, target)
+                _extract_member(archive, member, target, info.name)
     except BaseException:
         remove(target)
         raise
     return target
 
 
+def _extract_member(archive: zipfile.ZipFile, member: zipfile.ZipInfo, target: Path,
+                    fmu: str) -> None:
+    dest = target.joinpath(*PurePosixPath(member.filename.replace("\\", "/")).parts)
+    if member.is_dir():
+        dest.mkdir(parents=True, exist_ok=True)
+        return
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    with open(dest, "wb") as out:
+        zipsafe.inflate(archive, member, fmu, out.write)
+
+
 def remove(folder: Path) -> None:
-    shutil.rmtree(folder, ignore_errors=True)
+    scratch.remove(folder)
 
 
 def validate(info: FmuInfo) -> list[str]:
@@ -219,4 +212,6 @@ def validate(info: FmuInfo) -> list[str]:
     values, units); the XML only, the binary is not loaded. Empty when nothing is wrong."""
     from fmpy.validation import validate_fmu
 
-    return list(validate_fmu(str(info.path)))
+    xml, names = _checked_xml(info.path)
+    problems = [f'The file path "{n}" contains a backslash.' for n in names if "\\" in n]
+    return problems + list(validate_fmu(xmlsafe.as_archive(xml)))

@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 import robocosim.errors as errors
+from cosim.fmu import scratch
 from cosim.fmu import worker as proto
 from cosim.fmu.archive import FmuInfo
 from cosim.fmu.logger import MessageLog
@@ -113,8 +114,10 @@ class Worker:
             code = self.process.wait(EXIT_TIMEOUT)
         except subprocess.TimeoutExpired:
             self.process.kill()
+            self.process.wait()
             code = None
         self.conn.close()
+        scratch.remove_owned_by(self.process.pid)
         at = f" at t={time:.6g} s" if time is not None else ""
         problem = self.log.recent_problems()
         exc = errors.FmuError(
@@ -137,6 +140,7 @@ class Worker:
         except subprocess.TimeoutExpired:
             self.process.kill()
             self.process.wait()
+        scratch.remove_owned_by(self.process.pid)
 
 
 class IsolatedPlant:

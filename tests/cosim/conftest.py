@@ -1,5 +1,5 @@
 """Fixtures of the vendor-FMU tests: test FMUs built from tests/cosim/models once per session,
-and crafted broken archives.
+crafted broken archives, and the hostile corpus of tests/cosim/fmu/hostile.py.
 
 Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s, StatefulArm) are
 the bundled plant with another config.h or model.c; they get fmus/Planar2R/variables.toml
@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 from fmus.build import PACKAGE_DIR, build_fmu
+from tests.cosim.fmu import hostile
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"
 VENDOR_PORTS = MODELS_DIR / "VendorArm" / "ports.toml"
@@ -67,3 +68,10 @@ def broken_fmus(bundled_fmus, tmp_path_factory) -> dict[str, Path]:
                        {"modelDescription.xml": xml.replace('name="xd2"',
                                                             'name="xd2_measured"').encode()})
     return {"truncated": truncated, "traversal": traversal, "missing_variable": missing}
+
+
+@pytest.fixture(scope="session")
+def hostile_fmus(bundled_fmus, tmp_path_factory) -> dict[str, Path]:
+    """The hostile corpus (:func:`tests.cosim.fmu.hostile.corpus`) made from the bundled
+    FMI 2.0 plant."""
+    return hostile.corpus(Path(bundled_fmus["2.0"]), tmp_path_factory.mktemp("hostile-fmus"))
