@@ -8,7 +8,8 @@ modelDescription.xml and the readme into ``<out_dir>/<model identifier>.fmu``. N
 depends on which model it builds.
 
 :func:`build_bundled` builds the models of :data:`MODELS` for every FMI version;
-:func:`ensure_bundled` builds one only when it is missing or older than its sources.
+:func:`ensure_bundled` builds one only when it is missing, older than its sources or not in
+the build record (:mod:`fmus.registry`).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import uuid
 import zipfile
 from pathlib import Path
 
+from fmus import registry
 from fmus.description import model_description
 from fmus.variables import c_header, load_model
 from robocosim.errors import BuildError
@@ -137,7 +139,8 @@ def _compile(model_dir: Path, fmi_version: str, include_dir: Path, library: Path
 
 
 def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str) -> Path:
-    """Compile the model in ``model_dir`` into ``out_dir/<identifier>.fmu``.
+    """Compile the model in ``model_dir`` into ``out_dir/<identifier>.fmu``, and note its
+    SHA-256 in the build record (:mod:`fmus.registry`).
 
     Parameters
     ----------
@@ -172,6 +175,7 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str) -> P
         files = {f"binaries/{folder}/{library.name}": library,
                  "documentation/readme.md": model_dir / "readme.md"}
         _write_zip(target, model_description(model, fmi_version, token), files)
+    registry.record(target)
     return target
 
 
@@ -258,6 +262,6 @@ def ensure_bundled(fmi_version: str = "2.0", *, model: str = "Planar2R",
     if model not in MODELS:
         raise BuildError(f"no bundled model {model!r}; expected one of {list(MODELS)}")
     model_dir, target = _bundled_target(model, fmi_version, out_dir)
-    if _is_stale(target, model_dir):
+    if _is_stale(target, model_dir) or not registry.built_here(registry.sha256_file(target)):
         build_fmu(model_dir, target.parent, fmi_version)
     return target

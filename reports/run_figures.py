@@ -12,6 +12,7 @@ from reports import plotly_spec as ps
 from reports import series
 from reports.loading import RunData
 from reports.page import Figures
+from robocosim.runfolder import stopped_at
 
 #: The paper's figure numbers (error, torque) for the laws it plots.
 PAPER_FIGURES = {"controller1": (1, 2), "controller2": (3, 4), "transpose_jacobian": (5, 6),
@@ -68,9 +69,10 @@ def marks(run: RunData, window: bool = True) -> list[dict]:
         w0, w1 = m["error_window_s"]
         if end is None or end > w0:
             shapes.append(ps.band(w0, w1 if end is None else min(w1, end), "error window"))
-    if m.get("status") in ("diverged", "failed") and m.get("diverged_at_s") is not None:
-        shapes.append(ps.vline(m["diverged_at_s"], f"{m['status']} at {m['diverged_at_s']:.4g} s",
-                               at="start", anchor="right"))
+    when = stopped_at(m)
+    if m.get("status") in ("diverged", "failed") and when is not None:
+        shapes.append(ps.vline(when, f"{m['status']} at {when:.4g} s", at="start",
+                               anchor="right"))
     return shapes
 
 

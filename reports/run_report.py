@@ -12,6 +12,7 @@ from typing import Any
 from reports import analysis_section, page, run_figures
 from reports.loading import RunData, load_run
 from reports.page import Figures, millimetres, number
+from robocosim.runfolder import stopped_at
 
 FILE_NAME = "report.html"
 
@@ -20,7 +21,9 @@ METRICS = {
     "status": ("text", "", "ok, diverged (the state left the limits; data kept), failed (an "
                            "FMU error) or incomplete (killed or still running)"),
     "message": ("text", "", "why the run stopped early"),
-    "diverged_at_s": ("num", "s", "time of the step at which the run stopped"),
+    "stopped_at_s": ("num", "s", "time at which the run stopped early (the failing call or the "
+                     "row that diverged)"),
+    "diverged_at_s": ("num", "s", "time of the row at which the run diverged"),
     "error_window_s": ("text", "s", "window over which the error metrics are taken"),
     "max_err_m": ("mm", "mm", "largest |x − x_d| in the error window"),
     "rms_err_m": ("mm", "mm", "RMS of |x − x_d| in the error window"),
@@ -47,7 +50,7 @@ def status_text(run: RunData) -> str:
     m = run.metrics
     if m is None or run.status == "incomplete":
         return "Incomplete: the run did not finish; what was recorded is shown."
-    when = m.get("diverged_at_s")
+    when = stopped_at(m)
     at = f" at t = {when:.4g} s" if when is not None else ""
     if run.status == "ok":
         w0, w1 = m.get("error_window_s") or (None, None)

@@ -21,6 +21,7 @@ from reports.page import Figures, millimetres, number
 from reports.run_report import FILE_NAME as RUN_REPORT
 from reports.run_report import write_run_report
 from reports.suite_text import heading, intro, law_line, law_notes, run_note, summary
+from robocosim.runfolder import stopped_at
 
 FILE_NAME = "index.html"
 RUN_HEADER = ("run", "law", "status", "max |Δx| [mm]", "RMS |Δx| [mm]", "final |Δx| [mm]",
@@ -48,8 +49,8 @@ def torque_peak(run: RunData) -> tuple[np.ndarray, np.ndarray]:
 
 def _label(run: RunData) -> str:
     m = run.metrics or {}
-    if m.get("diverged_at_s") is not None:
-        return f"{run.name} ({run.status} at {m['diverged_at_s']:.3g} s)"
+    if stopped_at(m) is not None:
+        return f"{run.name} ({run.status} at {stopped_at(m):.3g} s)"
     return run.name
 
 
@@ -138,7 +139,7 @@ def torque_figure(by_law: dict, figs: Figures) -> dict | None:
 
 def _status(run: RunData) -> str:
     m = run.metrics or {}
-    when = m.get("diverged_at_s")
+    when = stopped_at(m)
     return run.status + (f" at {when:.4g} s" if when is not None else "")
 
 

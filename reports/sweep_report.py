@@ -153,7 +153,8 @@ def heatmap_figures(gs: list[summary.Group], bases: list[str], keys: list[str],
 
 def _bad_rows(table) -> tuple[list[tuple], int]:
     bad = table[table["status"] != "ok"]
-    rows = [(r["member"], r["base"], r["status"], page.number(_finite(r["diverged_at_s"])),
+    rows = [(r["member"], r["base"], r["status"],
+             page.number(_finite(r.get("stopped_at_s", r.get("diverged_at_s")))),
              r["message"] if isinstance(r["message"], str) else "")
             for _, r in bad.head(LISTED).iterrows()]
     return rows, max(0, len(bad) - LISTED)

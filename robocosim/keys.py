@@ -189,6 +189,28 @@ class Flag(Kind):
 
 
 @dataclass(frozen=True)
+class OneOf(Kind):
+    """One of a few literal values of any TOML type (e.g. true, false or "auto")."""
+
+    values: tuple = ()
+
+    def describe(self, ctx=None) -> str:
+        shown = [_literal(v) for v in self.values]
+        return ", ".join(shown[:-1]) + f" or {shown[-1]}" if len(shown) > 1 else shown[0]
+
+    def parse(self, value, ctx):
+        if not any(type(value) is type(v) and value == v for v in self.values):
+            raise self.expected(value)
+        return value
+
+
+def _literal(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return f'"{value}"' if isinstance(value, str) else repr(value)
+
+
+@dataclass(frozen=True)
 class Table(Kind):
     """A TOML table; ``of`` says in the docs what it holds."""
 

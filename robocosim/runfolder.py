@@ -2,9 +2,9 @@
 
     RUN/
       scenario.toml      the resolved scenario (every default filled in; rerunnable)
-      manifest.json      FMU SHA-256, GUID, FMI version, package versions, platform,
-                         scenario hash, the time-series columns with their units
-      metrics.json       status, divergence time, error and torque metrics (SI units)
+      manifest.json      status and stop time, FMU SHA-256, GUID, FMI version, package
+                         versions, platform, scenario hash, the time-series columns
+      metrics.json       status, stop time, error and torque metrics (SI units)
       timeseries/        part-NNNNNN.parquet, streamed while the run goes
       fmu.log            what the FMU logged
       report.html        written by reports/ at the end of the run
@@ -44,6 +44,13 @@ def prepare(folder: Path) -> Path:
             shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
     folder.mkdir(parents=True, exist_ok=True)
     return folder
+
+
+def stopped_at(metrics: dict[str, Any] | None) -> float | None:
+    """When a run stopped early (s): ``stopped_at_s``, or ``diverged_at_s`` for folders
+    written before every early stop had a time; None for a run that finished."""
+    m = metrics or {}
+    return m.get("stopped_at_s", m.get("diverged_at_s"))
 
 
 def _clean(value):

@@ -16,6 +16,7 @@ from controller import linear, robots
 from cosim.analysis.prediction import Prediction
 from cosim.analysis.ratefit import RateFit
 from cosim.scenario import Scenario
+from robocosim.runfolder import stopped_at
 
 #: Relative differences that earn a sentence.
 RATE_TOLERANCE = 0.10
@@ -203,7 +204,7 @@ def adaptation(f: Facts) -> list[str]:
     out = []
     if comp["status"] != "ok":
         out.append(f"Even with exact parameters and no adaptation the loop ended "
-                   f"{comp['status']} at t = {comp['diverged_at_s']} s ({comp['message']}): "
+                   f"{comp['status']} at t = {stopped_at(comp)} s ({comp['message']}): "
                    f"the linear model does not describe it.")
     if run["status"] == "failed":
         return out + [f"The run failed ({run['message']}); the envelope covers its rows up to "
@@ -211,7 +212,7 @@ def adaptation(f: Facts) -> list[str]:
     if run["status"] != "ok":
         cause = (": its exact-parameter companion stays stable, so the adaptation, not the "
                  "certainty-equivalence loop, drove it" if comp["status"] == "ok" else "")
-        return out + [f"The run ended {run['status']} at t = {run['diverged_at_s']} s "
+        return out + [f"The run ended {run['status']} at t = {stopped_at(run)} s "
                       f"({run['message']}), which the linear model (slowest rate "
                       f"{f.pred.sampled_rate:.3g}/s sampled) cannot show{cause}."]
     env = f.result["envelope"]

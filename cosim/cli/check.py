@@ -26,6 +26,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="communication step in seconds (default: the FMU's, else 0.005)")
     p.add_argument("--cost-steps", type=int, default=1000, metavar="N",
                    help="steps timed for the cost per step (default 1000)")
+    p.add_argument("--timeout", type=float, default=60.0, metavar="S",
+                   help="longest wait in seconds for one call of the FMU, beyond which its "
+                        "worker process is stopped (default 60)")
     p.set_defaults(func=run)
     return p
 
@@ -57,9 +60,11 @@ def run(args) -> int:
         raise ScenarioError(f"--step {args.step}: expected a positive number of seconds")
     if args.cost_steps < 1:
         raise ScenarioError(f"--cost-steps {args.cost_steps}: expected at least 1")
+    if not args.timeout > 0:
+        raise ScenarioError(f"--timeout {args.timeout}: expected a positive number of seconds")
     options = Options(ports=Path(args.ports) if args.ports else None,
                       interface=args.interface, mode=args.mode, step=args.step,
-                      cost_steps=args.cost_steps)
+                      cost_steps=args.cost_steps, timeout=args.timeout)
     rows = diagnose(args.fmu, options)
     print(render(rows))
     return 0 if passed(rows) else 1

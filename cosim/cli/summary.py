@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from robocosim.runfolder import stopped_at
+
 
 def _mm(value) -> str:
     return "-" if value is None else f"{1e3 * value:.3f}"
@@ -19,7 +21,7 @@ def one_line(result) -> str:
     if m.get("peak_abs_tau_Nm") is not None:
         text += f"; peak |tau| {m['peak_abs_tau_Nm']:.1f} N.m"
     if m["status"] != "ok":
-        when = m.get("diverged_at_s")
+        when = stopped_at(m)
         text += f" ({m['message']}" + (f" at t = {when:.3f} s)" if when is not None else ")")
     return text
 
@@ -33,8 +35,8 @@ def table_rows(results) -> list[tuple[str, ...]]:
     for r in results:
         m = r.metrics
         status = m["status"]
-        if status != "ok" and m.get("diverged_at_s") is not None:
-            status += f" at {m['diverged_at_s']:.3f} s"
+        if status != "ok" and stopped_at(m) is not None:
+            status += f" at {stopped_at(m):.3f} s"
         rows.append((m["scenario"], status, _mm(m["max_err_m"]), _mm(m["rms_err_m"]),
                      _num(m.get("peak_abs_tau_Nm")),
                      _num(m["min_abs_det_Jhat"], "{:.3f}")))

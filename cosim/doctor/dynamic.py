@@ -32,9 +32,10 @@ TODO_ERROR = ("read what the FMU logged (in the message); check its parameters, 
 class _Probe:
     """One worker, the plant open in it, and what the checks have seen."""
 
-    def __init__(self, target: Target):
+    def __init__(self, target: Target, timeout: float):
         self.target, self.h = target, target.step
-        self.worker = Worker(target.info.name, MessageLog())
+        self.worker = Worker(target.info.name, MessageLog(), timeout=timeout,
+                             timeout_source="--timeout")
         self.plant, self.y0, self.stopped = None, None, None
         self.steps, self.nonfinite = 0, []
         port = target.ports.input_for(target.command)
@@ -82,7 +83,7 @@ class _Probe:
 
 def run(target: Target, options: Options) -> list[Row]:
     """The dynamic checks of ``target`` (see the module docstring)."""
-    probe, rows = _Probe(target), []
+    probe, rows = _Probe(target, options.timeout), []
     checks = (_instantiate, _zero_input, _again, lambda p: _identical(p, options.run_steps),
               lambda p: _cost(p, options.cost_steps), _finite)
     try:

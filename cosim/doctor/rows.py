@@ -31,6 +31,7 @@ class Options:
     step: float | None = None       # communication step (s); None: the FMU's default, 5 ms
     run_steps: int = 200            # length of each of the two identical runs
     cost_steps: int = 1000          # steps timed for the cost per step
+    timeout: float = 60.0           # longest wait for one call of the FMU (s)
 
 
 @dataclass(frozen=True)

@@ -42,7 +42,8 @@ def choose_interface(info: FmuInfo, requested: str = "auto") -> str:
 
 
 def open_plant(info: FmuInfo, inputs, outputs, parameters=None, *, start_time: float = 0.0,
-               log: MessageLog | None = None, interface: str = "auto", isolate: bool = False):
+               log: MessageLog | None = None, interface: str = "auto", isolate: bool = False,
+               timeout: float = 60.0):
     """An initialised plant for ``info`` (see the module docstring).
 
     Parameters
@@ -61,13 +62,15 @@ def open_plant(info: FmuInfo, inputs, outputs, parameters=None, *, start_time: f
         "auto" takes Co-Simulation when the FMU has it.
     isolate : bool
         Run the FMU in a worker process (:class:`cosim.fmu.isolated.IsolatedPlant`).
+    timeout : float
+        With ``isolate``, the longest wait for one call (s): the worker is killed beyond it.
     """
     chosen = choose_interface(info, interface)
     if isolate:
         from cosim.fmu.isolated import IsolatedPlant
 
         return IsolatedPlant(info, inputs, outputs, parameters, start_time=start_time,
-                             log=log, interface=chosen)
+                             log=log, interface=chosen, timeout=timeout)
     if chosen == "ModelExchange":
         from cosim.fmu.model_exchange import MEPlant
 

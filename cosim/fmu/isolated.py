@@ -5,6 +5,9 @@ worker, not the host: the next reply never comes, and the plant raises
 :class:`~robocosim.errors.FmuError` "crashed (signal SIGSEGV) during fmi2DoStep at t=0.5 s",
 which a run records as status ``failed`` with every row up to the crash kept.
 
+A call that does not return within the worker's timeout (``plant.step_timeout_s``) kills
+the worker: the plant raises "did not return from fmi2DoStep at t=0.5 s within 60 s".
+
 The price is one round trip per step: :meth:`IsolatedPlant.step` sends t, h and ``u`` and
 receives ``y`` in the same reply (so the next :meth:`read` is free); ``write`` only keeps
 ``u``. Lines the FMU logs arrive as it logs them and go to the parent's log.
@@ -19,6 +22,7 @@ import socket
 import subprocess
 import sys
 from multiprocessing.connection import Connection
+from time import monotonic
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +35,8 @@ from cosim.fmu.logger import MessageLog
 
 #: How long the worker may take to exit after a close or a crash (s).
 EXIT_TIMEOUT = 10.0
+#: Longest wait for one call by default (s): plant.step_timeout_s.
+DEFAULT_TIMEOUT = 60.0
 
 
 def rebuild(payload: bytes) -> errors.RobocosimError:
@@ -65,10 +71,17 @@ class Worker:
         Named in crash messages.
     log : MessageLog, optional
         Receives the lines the FMU logs.
+    timeout : float
+        Longest wait for the reply to one call (s); beyond it the worker is killed.
+    timeout_source : str
+        What sets ``timeout``, named in the message (a scenario key or an option).
     """
 
-    def __init__(self, fmu_name: str, log: MessageLog | None = None):
+    def __init__(self, fmu_name: str, log: MessageLog | None = None, *,
+                 timeout: float = DEFAULT_TIMEOUT,
+                 timeout_source: str = "plant.step_timeout_s"):
         self.fmu_name, self.log = fmu_name, log if log is not None else MessageLog()
+        self.timeout, self.timeout_source = float(timeout), timeout_source
         parent, child = socket.socketpair()
         package_root = str(Path(__file__).resolve().parents[2])
         env = dict(os.environ)
@@ -86,14 +99,20 @@ class Worker:
     def alive(self) -> bool:
         return self.process.poll() is None and not self.conn.closed
 
-    def request(self, message: bytes, what: str, time: float | None) -> bytes:
+    def request(self, message: bytes, what: str, time: float | None,
+                calls: int = 1) -> bytes:
         """Send ``message``; return the reply's payload; raise what the worker raised.
 
-        ``what`` (the FMI function under way) and ``time`` name the call in a crash message.
+        ``what`` (the FMI function under way) and ``time`` name the call in a crash message;
+        the reply must come within ``calls`` times the timeout, or the worker is killed.
         """
+        limit = self.timeout * calls
+        deadline = monotonic() + limit
         try:
             self.conn.send_bytes(message)
             while True:
+                if not self.conn.poll(max(0.0, deadline - monotonic())):
+                    raise self._hung(what, time, limit)
                 reply = self.conn.recv_bytes()
                 tag, body = reply[:1], reply[1:]
                 if tag != proto.LOG:
@@ -105,9 +124,22 @@ class Worker:
             raise rebuild(body)
         return body
 
-    def control(self, command: str, *args, what: str, time: float | None = None):
+    def control(self, command: str, *args, what: str, time: float | None = None,
+                calls: int = 1):
         return pickle.loads(self.request(proto.CONTROL + pickle.dumps((command, *args)),
-                                         what, time))
+                                         what, time, calls))
+
+    def _hung(self, what: str, time: float | None, limit: float) -> errors.FmuError:
+        self.process.kill()
+        self.process.wait()
+        self.conn.close()
+        scratch.remove_owned_by(self.process.pid)
+        at = f" at t={time:.6g} s" if time is not None else ""
+        exc = errors.FmuError(f"did not return from {what}{at} within {limit:g} s "
+                              f"({self.timeout_source}); its worker process was stopped",
+                              fmu=self.fmu_name)
+        exc.function, exc.time = what, time
+        return exc
 
     def _crashed(self, what: str, time: float | None) -> errors.FmuError:
         try:
@@ -153,9 +185,10 @@ class IsolatedPlant:
 
     def __init__(self, info: FmuInfo, inputs, outputs, parameters=None, *,
                  start_time: float = 0.0, log: MessageLog | None = None,
-                 interface: str = "CoSimulation", worker: Worker | None = None):
+                 interface: str = "CoSimulation", worker: Worker | None = None,
+                 timeout: float = DEFAULT_TIMEOUT):
         self.info, self.interface, self.time = info, interface, start_time
-        self.worker = worker or Worker(info.name, log)
+        self.worker = worker or Worker(info.name, log, timeout=timeout)
         self.log = self.worker.log
         self._own, self._fresh = worker is None, False
         prefix = "fmi3" if info.fmi_version.startswith("3") else "fmi2"
@@ -194,7 +227,7 @@ class IsolatedPlant:
     def bench(self, steps: int, h: float) -> dict:
         """``steps`` steps from the current time with the current ``u``, timed in the worker."""
         self.worker.control("inputs", self.u.tolist(), what="setting inputs", time=self.time)
-        result = self.worker.control("bench", steps, self.time, h, time=None,
+        result = self.worker.control("bench", steps, self.time, h, time=None, calls=steps,
                                      what=f"{self._step_what}, in a timed run of {steps} steps "
                                           f"from t={self.time:.6g} s")
         self.time += steps * h

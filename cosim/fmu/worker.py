@@ -12,7 +12,8 @@ message at a time, each a tag byte and a payload:
 
 Log lines go out as the FMU logs them, so the parent has every line logged before a crash.
 The worker ignores SIGINT (its parent decides when it stops) and exits when its parent's
-end of the connection closes.
+end of the connection closes; on Linux it is also killed when its parent dies, even while an
+FMU call in it never returns.
 """
 
 from __future__ import annotations
@@ -136,8 +137,23 @@ class Worker:
         self.close()
 
 
+def _die_with_parent() -> None:
+    """Linux: be killed when the parent dies, even from inside an FMU call that never
+    returns (elsewhere the closed connection ends the worker between calls)."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL)          # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
 def main(argv: list[str]) -> int:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with_parent()
     conn = Connection(int(argv[0]))
     Worker(conn).serve()
     return 0

@@ -5,6 +5,13 @@ on the controller side is the compiled :mod:`cosim.master.cycle`; rows are strea
 :mod:`cosim.master.recorder` and summarised by :mod:`cosim.master.metrics`.
 """
 
-from cosim.master.loop import RunResult, columns, manifest, run
-
 __all__ = ["RunResult", "columns", "manifest", "run"]
+
+
+def __getattr__(name):
+    # loaded on first use, so that the watcher process (cosim.master.watch) starts light
+    if name in __all__:
+        from cosim.master import loop
+
+        return getattr(loop, name)
+    raise AttributeError(name)

@@ -29,13 +29,18 @@ from cosim import fmu as fmu_access
 from cosim.master import cycle as cyc
 from cosim.master.metrics import MetricsAccumulator
 from cosim.master.recorder import Recorder
+from cosim.master.watch import RunWatch
 from cosim.plant import setup as plant_setup
 from cosim.scenario import Scenario
 from robocosim import runfolder
 from robocosim.errors import FmuError
 
 BLOCK_ROWS = 8192
-FLUSH_SECONDS = 0.5
+#: Longest wall time between flushes with the FMU in this process (s): a crash of its
+#: binary loses at most the rows of the last FLUSH_SECONDS (and one step).
+FLUSH_SECONDS = 0.1
+#: The same with the FMU in a worker process, whose crash leaves the master running (s).
+ISOLATED_FLUSH_SECONDS = 0.5
 #: metrics.json while a run goes; a run that was killed keeps it.
 INCOMPLETE = {"status": "incomplete",
               "message": "the run did not finish: it is still running or was killed"}
@@ -81,13 +86,15 @@ def manifest(scenario: Scenario, setup: plant_setup.PlantSetup, cols: dict) -> d
     return {
         "robocosim_run": 1,
         "created_utc": runfolder.utc_now(),
+        "status": "incomplete",               # the run's status once it has ended
+        "stopped_at_s": None,
         "scenario": {"name": scenario.name, "source": scenario.source,
                      "sha256": runfolder.scenario_hash(text)},
         "fmu": {"path": str(info.path), "name": info.name, "sha256": info.sha256,
                 "guid": info.guid, "fmi_version": info.fmi_version,
                 "model_name": info.model_name, "description": info.description,
                 "generation_tool": info.generation_tool, "interface": setup.interface,
-                "isolated": setup.isolate,
+                "isolated": setup.isolate, "isolated_because": setup.isolate_reason,
                 "port_map": setup.ports.source, "parameters": setup.parameters},
         "law": {"name": scenario.law.name, "title": scenario.law.title,
                 "equations": scenario.law.equations, "command": scenario.law.command},
@@ -105,8 +112,10 @@ class _Loop:
     """The inner loop over blocks of rows; owns no files."""
 
     def __init__(self, scenario: Scenario, setup, plant, recorder: Recorder,
-                 metrics: MetricsAccumulator):
+                 metrics: MetricsAccumulator, on_flush=None):
         self.sc, self.plant, self.rec, self.metrics = scenario, plant, recorder, metrics
+        self.flush_s = ISOLATED_FLUSH_SECONDS if setup.isolate else FLUSH_SECONDS
+        self.on_flush = on_flush or (lambda rows, t_last: None)
         n = scenario.model.n
         ports = setup.ports
         ys, yo = ports.output_scaling()
@@ -142,7 +151,7 @@ class _Loop:
                                                  self.theta_next, plant.y, plant.u,
                                                  self.rec.block)
         step_fn, monotonic = self.step_fn, time.monotonic
-        deadline = monotonic() + FLUSH_SECONDS
+        deadline = monotonic() + self.flush_s
         done = stepped = 0
         try:
             for row in range(rows):
@@ -157,7 +166,7 @@ class _Loop:
                 write()
                 advance(t0 + (k0 + row) * h, h)
                 stepped += 1
-                if (row & 255) == 255 and monotonic() > deadline:
+                if monotonic() > deadline:
                     break
         finally:
             self.steps += stepped
@@ -169,6 +178,7 @@ class _Loop:
             self.metrics.update(self.rec.block[:rows])
             self.rec.flush(rows)
             self.k += rows
+            self.on_flush(self.k, self.rec.block[rows - 1, 1])
             on_rows(rows)
 
 
@@ -177,65 +187,79 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
 
     Raises only for bad input found before the run starts (ScenarioError, PortMapError,
     FmuOpenError); nothing is written then. Anything that goes wrong once the run has
-    started is a status in metrics.json, with the data up to it kept.
+    started is a status in metrics.json (and manifest.json), with the data up to it kept.
+    With the FMU in this process, a watcher process (:mod:`cosim.master.watch`) tells
+    what happened if its binary kills the process.
     """
     setup = plant_setup.prepare(scenario)
     cols = columns(scenario)
     wall0 = time.perf_counter()
     log = fmu_access.MessageLog()
-    plant = fmu_access.open_plant(setup.info, setup.inputs, setup.outputs, setup.parameters,
-                                  start_time=scenario.start_time, log=log,
-                                  interface=setup.interface, isolate=setup.isolate)
-    try:
-        plant.read()
-        ys, yo = setup.ports.output_scaling()
-        plant_setup.check_initial_state(scenario, setup, ys * plant.y + yo)
-        folder = runfolder.prepare(Path(out))
-        (folder / "scenario.toml").write_text(scenario.to_toml(), encoding="utf-8")
-        runfolder.write_json(folder / runfolder.MARKER, manifest(scenario, setup, cols))
-        runfolder.write_json(folder / "metrics.json", INCOMPLETE)
-        with open(folder / "fmu.log", "w", encoding="utf-8") as log_file:
-            log.attach(log_file)
-            metrics = _simulate(scenario, setup, plant, folder, cols, progress)
-            log.sink = None
-    finally:
-        plant.close()
+    with RunWatch(not setup.isolate, Path(out), scenario.name, setup.info.name) as watch:
+        plant = fmu_access.open_plant(setup.info, setup.inputs, setup.outputs,
+                                      setup.parameters, start_time=scenario.start_time,
+                                      log=log, interface=setup.interface,
+                                      isolate=setup.isolate, timeout=setup.step_timeout)
+        try:
+            plant.read()
+            ys, yo = setup.ports.output_scaling()
+            plant_setup.check_initial_state(scenario, setup, ys * plant.y + yo)
+            folder = runfolder.prepare(Path(out))
+            (folder / "scenario.toml").write_text(scenario.to_toml(), encoding="utf-8")
+            described = manifest(scenario, setup, cols)
+            runfolder.write_json(folder / runfolder.MARKER, described)
+            runfolder.write_json(folder / "metrics.json", INCOMPLETE)
+            watch.started()
+            with open(folder / "fmu.log", "w", encoding="utf-8") as log_file:
+                log.attach(log_file)
+                metrics = _simulate(scenario, setup, plant, folder, cols, progress,
+                                    watch.rows)
+                log.sink = None
+        finally:
+            plant.close()
     metrics["wall_s"] = time.perf_counter() - wall0
     runfolder.write_json(folder / "metrics.json", metrics)
+    described.update(status=metrics["status"], stopped_at_s=metrics["stopped_at_s"])
+    runfolder.write_json(folder / runfolder.MARKER, described)
     return RunResult(folder, metrics)
 
 
-def _simulate(scenario, setup, plant, folder, cols, progress) -> dict:
+def _simulate(scenario, setup, plant, folder, cols, progress, on_flush) -> dict:
     recorder = Recorder(folder / "timeseries", cols, BLOCK_ROWS)
     acc = MetricsAccumulator(cyc.layout(scenario.model.n, scenario.theta0.size),
                              scenario.model.n, scenario.data["error_window"],
                              scenario.law.command == "torque")
     with _slow_notice(f"compiling {scenario.law.name} for {scenario.model.name} (numba; "
                       f"cached after the first run)...", progress):
-        loop = _Loop(scenario, setup, plant, recorder, acc)
+        loop = _Loop(scenario, setup, plant, recorder, acc, on_flush)
     bar = _progress(scenario, progress)
     failure = None
     try:
         while loop.block(scenario.steps, bar.update):
             pass
     except FmuError as exc:
-        failure = str(exc)
+        failure = (str(exc), exc.time)
     except KeyboardInterrupt:
-        failure = "interrupted by the user"
+        failure = ("interrupted by the user", None)
     finally:
         bar.close()
     return _metrics(scenario, loop, acc, failure)
 
 
-def _metrics(scenario, loop: _Loop, acc: MetricsAccumulator, failure: str | None) -> dict:
+def _metrics(scenario, loop: _Loop, acc: MetricsAccumulator,
+             failure: tuple[str, float | None] | None) -> dict:
+    """The run's metrics; ``failure`` is (message, time of the failing call or None)."""
     code, t_div = loop.verdict
     status = "failed" if failure else ("diverged" if code else "ok")
     n_ad = scenario.model.n_ad if scenario.law.adapts_dynamics else 0
+    last_row = scenario.start_time + (loop.k - 1) * scenario.step if loop.k else None
+    stopped = (failure[1] if failure[1] is not None else last_row) if failure else t_div
     return {
         "scenario": scenario.name,
         "law": scenario.law.name,
         "status": status,
-        "message": failure or (cyc.STATUS_NAMES[code] if code else None),
+        "message": failure[0] if failure else (cyc.STATUS_NAMES[code] if code else None),
+        "stopped_at_s": stopped,
         "diverged_at_s": t_div,
         **acc.result(),
         "final_ahat_d": loop.theta[:n_ad].tolist() if n_ad else None,

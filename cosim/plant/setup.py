@@ -25,6 +25,8 @@ class PlantSetup:
     true_parameters: dict | None   # {"a_d": [...], "a_k": [...]} when the FMU tells them
     interface: str = "CoSimulation"   # the one used: CoSimulation or ModelExchange
     isolate: bool = False             # the FMU runs in a worker process
+    isolate_reason: str = ""          # why (plant.isolate, or what "auto" found)
+    step_timeout: float = 60.0        # longest wait for one call of an isolated FMU (s)
 
 
 def fmu_file(scenario: Scenario) -> Path:
@@ -109,10 +111,24 @@ def prepare(scenario: Scenario) -> PlantSetup:
                                f"{name!r}, but {info.name} has {kind}; expected a parameter")
     if interface == "CoSimulation":
         check_solver_step(scenario, info, parameters)
+    isolate, why = isolation(scenario.plant["isolate"], info)
     return PlantSetup(info, ports, ports.input_for(command).variables,
                       tuple(ports.output_variables()), parameters,
-                      true_parameters(scenario, info, parameters), interface,
-                      bool(scenario.plant.get("isolate", False)))
+                      true_parameters(scenario, info, parameters), interface, isolate, why,
+                      scenario.plant["step_timeout_s"])
+
+
+def isolation(choice, info) -> tuple[bool, str]:
+    """Whether the FMU runs in a worker process, and why: ``plant.isolate`` when it is true
+    or false; for "auto", in this process only when robocosim built this very archive (its
+    SHA-256 is in the build record, :mod:`fmus.registry`), whatever its XML claims."""
+    if isinstance(choice, bool):
+        return choice, f"plant.isolate = {'true' if choice else 'false'}"
+    from fmus.registry import built_here
+
+    if built_here(info.sha256):
+        return False, "auto: built by robocosim (its SHA-256 is in the build record)"
+    return True, "auto: not built by robocosim (its SHA-256 is not in the build record)"
 
 
 def check_initial_state(scenario: Scenario, setup: PlantSetup, y_si: np.ndarray) -> None:

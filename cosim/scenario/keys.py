@@ -6,7 +6,7 @@ docs/scenario-keys.md is generated from them (with the laws' gains of
 from __future__ import annotations
 
 from controller import laws
-from robocosim.keys import Flag, Key, Number, Numbers, PlainName, Table, Text
+from robocosim.keys import Key, Number, Numbers, OneOf, PlainName, Table, Text
 
 #: The scenario's name: one component of a path, since it names the default run folder.
 NAME = Key("name", PlainName(), "the scenario's name; names the default run folder runs/NAME "
@@ -42,9 +42,13 @@ PLANT: tuple[Key, ...] = (
         "file)", default="bundled"),
     Key("interface", Text(PLANT_INTERFACES), "the FMU interface to use; auto takes "
         "Co-Simulation when the FMU has it", default=None, default_text='"auto"'),
-    Key("isolate", Flag(), "run the FMU in a worker process, so that a crash of its binary "
-        "ends the run as failed instead of ending robocosim", default=None,
-        default_text="false"),
+    Key("isolate", OneOf((True, False, "auto")), "run the FMU in a worker process, so that "
+        "a crash of its binary ends the run as failed instead of ending robocosim; auto: in "
+        "this process only an FMU robocosim built itself (its SHA-256 in the build record), "
+        "every other one in a worker", default="auto"),
+    Key("step_timeout_s", Number(positive=True, maximum=86400.0), "longest wait for one call "
+        "of an isolated FMU (a step, a read, its instantiation); beyond it the worker is "
+        "stopped and the run ends as failed", "s", default=60.0),
     Key("parameters", Table("FMU parameter values (numbers or booleans)"), "FMU parameter "
         "overrides by variable name, e.g. tool_mass = 1.5", default={}),
 )

@@ -110,9 +110,10 @@ def _timing(top: dict, raw: Mapping, data: dict, fail) -> None:
 
 def _plant(table: dict, fail) -> dict:
     plant = read_all(table, keys.PLANT, fail, "plant.")
-    # interface and isolate stay out of the resolved table unless given (auto, false)
-    out = {k: plant[k] for k in ("fmu", "fmi_version", "ports")}
-    out.update({k: plant[k] for k in ("interface", "isolate") if plant[k] is not None})
+    # the interface stays out of the resolved table unless given (auto)
+    out = {k: plant[k] for k in ("fmu", "fmi_version", "ports", "isolate", "step_timeout_s")}
+    if plant["interface"] is not None:
+        out["interface"] = plant["interface"]
     for key, value in plant["parameters"].items():
         if isinstance(value, bool):
             continue

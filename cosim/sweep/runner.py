@@ -35,8 +35,8 @@ from robocosim.errors import RobocosimError, RunFolderError, SweepError
 MARKER = "sweep.json"
 FINAL = ("ok", "diverged", "failed")
 #: Metric columns of the table, in this order; any other scalar metric follows, sorted.
-METRIC_COLUMNS = ("diverged_at_s", "max_err_m", "rms_err_m", "final_err_m", "min_abs_det_Jhat",
-                  "peak_abs_tau_Nm", "peak_abs_tau_Nm_in_window", "rms_tau_Nm",
+METRIC_COLUMNS = ("stopped_at_s", "diverged_at_s", "max_err_m", "rms_err_m", "final_err_m",
+                  "min_abs_det_Jhat", "peak_abs_tau_Nm", "peak_abs_tau_Nm_in_window", "rms_tau_Nm",
                   "peak_abs_qd_cmd_rad_s", "peak_abs_qd_cmd_rad_s_in_window",
                   "rms_qd_cmd_rad_s", "steps", "rows", "step_s", "duration_s", "wall_s")
 TABLE_SECONDS = 2.0
@@ -213,7 +213,8 @@ def _lost(exc: Exception) -> str:
     text = f"the Dask task failed: {name}: {exc}"
     if name == "KilledWorker":
         text += ("; the worker process died while running this member (a crash of the FMU's "
-                 "binary kills it: plant.isolate = true runs the FMU in a process of its own)")
+                 "binary kills it: plant.isolate = true, or the default auto for an FMU robocosim did "
+                 "not build, runs the FMU in a process of its own)")
     return text
 
 

@@ -1,10 +1,11 @@
 """Fixtures of the vendor-FMU tests: test FMUs built from tests/cosim/models once per session,
 crafted broken archives, and the hostile corpus of tests/cosim/fmu/hostile.py.
 
-Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s, StatefulArm) are
-the bundled plant with another config.h or model.c; they get fmus/Planar2R/variables.toml
-copied beside them here, in a temporary folder. Their C sources reach the plant's own files through the
-build's ``-I fmus/common`` (``#include "../Planar2R/model.c"``).
+Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s, StatefulArm,
+SleepAt05s, SpinAt05s, StallThenCrash) are the bundled plant with another config.h or
+model.c; they get fmus/Planar2R/variables.toml copied beside them here, in a temporary
+folder. Their C sources reach the plant's own files through the build's ``-I fmus/common``
+(``#include "../Planar2R/model.c"``).
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ MODELS_DIR = Path(__file__).resolve().parent / "models"
 VENDOR_PORTS = MODELS_DIR / "VendorArm" / "ports.toml"
 #: Test model -> the FMI version it is built for.
 MODELS = {"VendorArm": "3.0", "Planar2RME": "2.0", "ErrorAt1s": "2.0", "CrashAt05s": "2.0",
-          "StatefulArm": "2.0"}
+          "StatefulArm": "2.0", "SleepAt05s": "2.0", "SpinAt05s": "2.0",
+          "StallThenCrash": "2.0"}
 
 
 @pytest.fixture(scope="session")

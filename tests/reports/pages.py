@@ -84,3 +84,21 @@ def trace(figure: dict, name: str) -> tuple[np.ndarray, np.ndarray]:
         if t.get("name") == name:
             return values(t["x"]), values(t["y"])
     raise KeyError(f"no trace {name!r}; traces: {[t.get('name') for t in figure['data']]}")
+
+
+def rename_run(folder: Path, name: str) -> None:
+    """Give a run folder's scenario another name in every file that holds it, as a folder
+    edited by hand or received from elsewhere might (a scenario itself only takes plain
+    names); the reports read whatever the folder says."""
+    from robocosim.runfolder import read_json, write_json
+    from robocosim.tomlio import dumps_toml, load_toml
+
+    manifest = read_json(folder / "manifest.json")
+    manifest["scenario"]["name"] = name
+    write_json(folder / "manifest.json", manifest)
+    metrics = read_json(folder / "metrics.json")
+    metrics["scenario"] = name
+    write_json(folder / "metrics.json", metrics)
+    scenario = load_toml(folder / "scenario.toml", ValueError)
+    scenario["name"] = name
+    (folder / "scenario.toml").write_text(dumps_toml(scenario), encoding="utf-8")

@@ -66,9 +66,13 @@ def test_report_opens_offline_draws_every_figure_without_console_errors(paper_su
 def test_a_hostile_scenario_name_opens_no_dialog(tmp_path, bundled_fmus):
     from cosim import api
 
-    scenario = api.load_scenario("controller1", {"name": "<script>alert(1)</script>",
-                                                 "duration": 6.5, "error_window": [6.0, 6.5]})
-    run = api.run(scenario, tmp_path / "run")
+    from reports import write_run_report
+    from tests.reports.pages import rename_run
+
+    scenario = api.load_scenario("controller1", {"duration": 6.5, "error_window": [6.0, 6.5]})
+    run = api.run(scenario, tmp_path / "run", report=False)
+    rename_run(run.folder, "<script>alert(1)</script>")   # a folder edited by hand
+    write_run_report(run.folder)
     finished, _, heading, log, _ = open_page(run.folder / "report.html", tmp_path)
     assert finished and log.dialogs == [] and log.errors == []
     assert heading == "<script>alert(1)</script>"

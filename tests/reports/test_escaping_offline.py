@@ -8,7 +8,7 @@ from urllib.parse import urlsplit
 import pytest
 
 from cosim import api
-from reports import write_suite_report
+from reports import write_run_report, write_suite_report
 from tests.reports import pages
 
 HOSTILE = "<script>alert(1)</script>"
@@ -16,12 +16,14 @@ HOSTILE = "<script>alert(1)</script>"
 
 @pytest.fixture(scope="module")
 def hostile_suite(tmp_path_factory, bundled_fmus):
-    """A suite whose one run has a hostile scenario name and folder name."""
+    """A suite whose one run has a hostile scenario name (written into its folder: a
+    scenario takes plain names only) and folder name."""
     suite = tmp_path_factory.mktemp("hostile")
-    scenario = api.load_scenario("controller1", {"name": HOSTILE, "duration": 7.0,
-                                                 "error_window": [6.0, 7.0],
+    scenario = api.load_scenario("controller1", {"duration": 7.0, "error_window": [6.0, 7.0],
                                                  "description": "<b>bold</b> & co"})
-    run = api.run(scenario, suite / "<em>run&co")
+    run = api.run(scenario, suite / "<em>run&co", report=False)
+    pages.rename_run(run.folder, HOSTILE)
+    write_run_report(run.folder)
     write_suite_report(suite)
     return suite, run.folder
 

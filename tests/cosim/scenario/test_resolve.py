@@ -61,7 +61,7 @@ def test_bad_scenario_names_the_key_and_what_was_expected(tmp_path, edit, key, e
 def test_valid_scenario_fills_its_defaults(tmp_path):
     sc = scenario.load(write(tmp_path, GOOD))
     assert sc.data["plant"] == {"fmu": "bundled", "fmi_version": "2.0", "ports": "bundled",
-                                "parameters": {}}
+                                "isolate": "auto", "step_timeout_s": 60.0, "parameters": {}}
     assert sc.data["error_window"] == [0.6, 1.0]
     assert sc.data["initial"]["ahat_d"] == [0.0] * 4
     assert sc.data["limits"] == {"max_task_error_m": 10.0, "max_joint_speed_rad_s": 1000.0,
