@@ -67,12 +67,23 @@ def test_fmi2_and_fmi3_plants_give_the_same_run(tmp_path):
                                                              abs=1e-12)
 
 
-@pytest.mark.parametrize("name", scenario.bundled_names())
-def test_every_bundled_scenario_runs_to_its_end_or_a_reported_divergence(name, tmp_path):
+#: How each bundled scenario ends with the paper's gains: Controller II diverges within 0.1 s
+#: at 5 ms (docs/results.md), every other one runs its 10 s.
+EXPECTED_STATUS = {"controller1": "ok", "controller2": "diverged", "estimated_inertia": "ok",
+                   "transpose_jacobian": "ok", "velocity_controller1": "ok",
+                   "velocity_controller2": "ok"}
+
+
+def test_every_bundled_scenario_has_an_expected_status():
+    assert sorted(EXPECTED_STATUS) == scenario.bundled_names()
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_STATUS))
+def test_every_bundled_scenario_ends_as_expected(name, tmp_path):
     result = api.run(api.load_scenario(name), tmp_path / name)
     m = result.metrics
     df = result.timeseries()
-    assert m["status"] in ("ok", "diverged")
+    assert m["status"] == EXPECTED_STATUS[name], m["message"]
     if m["status"] == "ok":
         assert m["steps"] == 2000 and len(df) == 2001
         assert df["t"].iloc[-1] == pytest.approx(10.0, abs=1e-12)
@@ -80,6 +91,7 @@ def test_every_bundled_scenario_runs_to_its_end_or_a_reported_divergence(name, t
         assert (df["status"] == 0).all()
     else:
         assert m["diverged_at_s"] == pytest.approx(df["t"].iloc[-1], abs=1e-12)
+        assert 0 < m["diverged_at_s"] < 0.1
         assert df["status"].iloc[-1] != 0 and (df["status"].iloc[:-1] == 0).all()
         assert m["message"]
 
