@@ -100,12 +100,11 @@ class Numbers(Kind):
         return self.length
 
     def describe(self, ctx=None) -> str:
-        n = self._length(ctx)
-        size = (str(n) if n is not None else self.length) if self.length is not None else ""
         what = "positive numbers" if self.positive else "numbers"
-        if not size:
+        if self.length is None:
             return f"a list of at least {self.minimum_length} {what}"
-        return f"a list of {size} {what}"
+        n = self._length(ctx)
+        return f"a list of {self.length if n is None else n} {what}"
 
     def parse(self, value, ctx):
         n = self._length(ctx)
