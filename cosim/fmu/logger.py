@@ -23,11 +23,14 @@ def _label(status: int) -> str:
 
 
 class MessageLog:
-    """The most recent messages of one FMU instance, optionally copied to a file."""
+    """The most recent messages of one FMU instance, optionally copied to a file (up to a
+    number of characters: an FMU may log without end)."""
 
     def __init__(self, keep: int = 200, sink: IO[str] | None = None):
         self.messages: deque[str] = deque(maxlen=keep)
         self.sink = sink
+        self.limit: int | None = None
+        self.written = 0
 
     def add(self, status: int, category: bytes | None, message: bytes | None) -> None:
         try:
@@ -35,22 +38,35 @@ class MessageLog:
             cat = (category or b"").decode("utf-8", "replace")
             line = f"[{_label(status)}] {cat + ': ' if cat else ''}{text}"
             self.messages.append(line)
-            if self.sink is not None:
-                self.sink.write(line + "\n")
+            self._copy(line)
         except Exception:  # a logger must never raise into the FMU
             pass
 
-    def attach(self, sink: IO[str]) -> None:
-        """From now on copy messages to ``sink``, starting with those already kept."""
+    def attach(self, sink: IO[str], limit: int | None = None) -> None:
+        """From now on copy messages to ``sink`` (at most ``limit`` characters, then one
+        line saying so), starting with those already kept."""
+        self.sink, self.limit, self.written = sink, limit, 0
         for line in self.messages:
-            sink.write(line + "\n")
-        self.sink = sink
+            self._copy(line)
+
+    def _copy(self, line: str) -> None:
+        if self.sink is None:
+            return
+        if self.limit is not None:
+            if self.written > self.limit:
+                return
+            self.written += len(line) + 1
+            if self.written > self.limit:
+                line = (f"[robocosim] the FMU logged more than {self.limit} characters; the "
+                        f"rest is not written here (the last {self.messages.maxlen} lines "
+                        f"stay in memory for error messages)")
+        self.sink.write(line + "\n")
 
     def add_line(self, line: str) -> None:
         """Add a line formatted by another MessageLog (e.g. in a worker process)."""
         self.messages.append(line)
         if self.sink is not None:
-            self.sink.write(line + "\n")
+            self._copy(line)
             self.sink.flush()
 
     def recent_problems(self, limit: int = 3) -> str | None:

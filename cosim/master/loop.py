@@ -26,6 +26,7 @@ import numpy as np
 
 from controller._jit import compiled_for
 from cosim import fmu as fmu_access
+from cosim.master import budget
 from cosim.master import cycle as cyc
 from cosim.master.metrics import MetricsAccumulator
 from cosim.master.recorder import Recorder
@@ -41,6 +42,8 @@ BLOCK_ROWS = 8192
 FLUSH_SECONDS = 0.1
 #: The same with the FMU in a worker process, whose crash leaves the master running (s).
 ISOLATED_FLUSH_SECONDS = 0.5
+#: The most characters of the FMU's messages written to fmu.log.
+FMU_LOG_CHARS = 10_000_000
 #: metrics.json while a run goes; a run that was killed keeps it.
 INCOMPLETE = {"status": "incomplete",
               "message": "the run did not finish: it is still running or was killed"}
@@ -192,6 +195,7 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
     what happened if its binary kills the process.
     """
     setup = plant_setup.prepare(scenario)
+    budget.check(scenario, Path(out))
     cols = columns(scenario)
     wall0 = time.perf_counter()
     log = fmu_access.MessageLog()
@@ -211,7 +215,7 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
             runfolder.write_json(folder / "metrics.json", INCOMPLETE)
             watch.started()
             with open(folder / "fmu.log", "w", encoding="utf-8") as log_file:
-                log.attach(log_file)
+                log.attach(log_file, FMU_LOG_CHARS)
                 metrics = _simulate(scenario, setup, plant, folder, cols, progress,
                                     watch.rows)
                 log.sink = None

@@ -29,6 +29,9 @@ TOP: tuple[Key, ...] = (
     Key("trajectory", Table("trajectory keys"), "the desired task-space trajectory"),
     Key("initial", Table("initial-state keys"), "the initial state and estimates"),
     Key("limits", Table("limit keys"), "divergence thresholds", default={}),
+    Key("max_data_bytes", Number(positive=True), "refuse to start a run whose time series "
+        "would take more than this (estimated as rows x columns x 8 bytes, an upper bound); "
+        "a run larger than its disk's free space is refused too", "B", default=2.0e9),
 )
 
 PLANT_INTERFACES = ("auto", "CoSimulation", "ModelExchange")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +26,8 @@ class Scenario:
     theta0: np.ndarray
     q0: np.ndarray
     qd0: np.ndarray
+    overrides: dict[str, Any] = field(default_factory=dict)   # dotted keys set on the file
+    label: str = "--set"                                       # how they were given
 
     @property
     def name(self) -> str:

@@ -41,6 +41,16 @@ def override_of(key: str, overrides: Mapping[str, Any]) -> str | None:
     return None
 
 
+def origin_of(scenario: Scenario, keys: tuple[str, ...]) -> str:
+    """Where the first of ``keys`` that an override set came from ("--set duration=1e12"),
+    else the scenario's file: the place to name in an error about them."""
+    for key in keys:
+        name = override_of(key, scenario.overrides)
+        if name is not None:
+            return f"{scenario.label} {name}={show(scenario.overrides[name])}"
+    return scenario.source
+
+
 def show(value: Any) -> str:
     """A value as it is written on the command line (TOML, strings bare)."""
     if isinstance(value, str):
@@ -78,8 +88,9 @@ def resolve(raw: Mapping, source: str, base_dir: Path, *, default_name: str | No
     data["trajectory"] = dict(top["trajectory"])
     q0, qd0, theta0, data["initial"] = _initial(top["initial"], model, spec, fail)
     data["limits"] = read_all(top["limits"], keys.LIMITS, fail, "limits.")
+    data["max_data_bytes"] = top["max_data_bytes"]
     return Scenario(source, Path(base_dir), data, model, spec, params, trajectory, theta0, q0,
-                    qd0)
+                    qd0, dict(overrides or {}), label)
 
 
 def _name(name: str | None, default: str | None, fail) -> str:
