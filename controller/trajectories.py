@@ -42,6 +42,10 @@ class Circle:
     def n(self) -> int:
         return len(self.center)
 
+    def extent(self) -> float:
+        """The largest distance between two points of the path: the diameter (m)."""
+        return 2.0 * abs(self.radius)
+
     def sample(self, t) -> np.ndarray:
         """Rows [x_d, xd_d, xdd_d] at the times ``t`` (s)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
@@ -84,6 +88,10 @@ class PointToPoint:
     @property
     def n(self) -> int:
         return len(self.start)
+
+    def extent(self) -> float:
+        """The largest distance between two points of the path: |goal - start| (m)."""
+        return float(np.linalg.norm(np.subtract(self.goal, self.start)))
 
     def sample(self, t) -> np.ndarray:
         t = np.atleast_1d(np.asarray(t, dtype=float))

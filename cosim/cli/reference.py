@@ -67,8 +67,14 @@ def portmap_page() -> str:
         "Each signal table takes:\n", markdown(portmap.SIGNAL, "signals.NAME."),
         "## [start]\n", markdown(portmap.START, "start."),
         "## [parameters], [modes.torque], [modes.velocity]\n",
-        "Tables of FMU parameter values (`name = value`) set before the run: [parameters] "
-        "always, [modes.torque] for torque laws, [modes.velocity] for velocity laws.\n"])
+        "Tables of FMU parameter values (`name = value`, in the FMU's own units) set before "
+        "the run: [parameters] always, [modes.torque] for torque laws, [modes.velocity] for "
+        "velocity laws.\n",
+        "## [parameter_units.NAME]\n",
+        "A scenario's `plant.parameters` are SI. For a parameter the FMU declares in a unit "
+        "other than SI, the value is converted only as this table says (FMU value = (SI - "
+        "offset) / scale), and refused without it.\n",
+        markdown(portmap.PARAMETER_UNIT, "parameter_units.NAME.")])
 
 
 def sweep_page() -> str:

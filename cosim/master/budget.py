@@ -2,7 +2,7 @@
 
 A run records ``steps + 1`` rows of :func:`cosim.master.loop.columns` values; the estimate
 counts 8 bytes per value (float64, uncompressed), an upper bound of the Parquet parts the
-recorder writes (snappy-compressed, about 0.8 to 0.9 of it for the bundled plant). A run is
+recorder writes (snappy-compressed, about 0.86 of it for the bundled plant). A run is
 refused before anything is written when the estimate exceeds the scenario's
 ``max_data_bytes``, or the free space of the disk it would be written to.
 """
@@ -20,12 +20,11 @@ BYTES_PER_VALUE = 8
 _UNITS = ((1e12, "TB"), (1e9, "GB"), (1e6, "MB"), (1e3, "kB"))
 
 
-def estimate(scenario: Scenario) -> tuple[int, int]:
-    """(rows, bytes) the run of ``scenario`` would record."""
-    from cosim.master.loop import columns
-
+def estimate(scenario: Scenario, columns: int) -> tuple[int, int]:
+    """(rows, bytes) the run of ``scenario`` would record with ``columns`` columns
+    (:func:`cosim.master.loop.columns`)."""
     rows = scenario.steps + 1
-    return rows, rows * len(columns(scenario)) * BYTES_PER_VALUE
+    return rows, rows * columns * BYTES_PER_VALUE
 
 
 def size_text(size: float) -> str:
@@ -43,8 +42,9 @@ def _existing(folder: Path) -> Path:
     return folder
 
 
-def check(scenario: Scenario, out: Path) -> None:
-    """Refuse the run of ``scenario`` into ``out`` if it is too large (see the module).
+def check(scenario: Scenario, out: Path, columns: int) -> None:
+    """Refuse the run of ``scenario`` (``columns`` columns) into ``out`` if it is too large
+    (see the module).
 
     Raises
     ------
@@ -52,7 +52,7 @@ def check(scenario: Scenario, out: Path) -> None:
         Over ``max_data_bytes`` (naming the key that set the size, or the file), or over the
         free space of ``out``'s disk.
     """
-    rows, size = estimate(scenario)
+    rows, size = estimate(scenario, columns)
     limit = scenario.data["max_data_bytes"]
     what = (f"the run would write about {size_text(size)} ({rows} rows of "
             f"{size // (rows * BYTES_PER_VALUE)} columns, {BYTES_PER_VALUE} bytes each)")

@@ -28,6 +28,7 @@ from controller._jit import compiled_for
 from cosim import fmu as fmu_access
 from cosim.master import budget
 from cosim.master import cycle as cyc
+from cosim.master.limits import task_error_limit
 from cosim.master.metrics import MetricsAccumulator
 from cosim.master.recorder import Recorder
 from cosim.master.watch import RunWatch
@@ -124,8 +125,9 @@ class _Loop:
         ys, yo = ports.output_scaling()
         inp = ports.input_for(scenario.law.command)
         lim = scenario.data["limits"]
+        self.task_limit = task_error_limit(scenario, (ys * plant.y + yo)[2 * n:3 * n])
         self.cols = cyc.layout(n, scenario.theta0.size)
-        self.conv = cyc.conversions(ys, yo, inp.scale, inp.offset, lim["max_task_error_m"],
+        self.conv = cyc.conversions(ys, yo, inp.scale, inp.offset, self.task_limit[0],
                                     lim["max_joint_speed_rad_s"], lim["max_abs_command"])
         self.theta = scenario.theta0.astype(float).copy()
         self.theta_next = np.empty_like(self.theta)
@@ -195,8 +197,8 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
     what happened if its binary kills the process.
     """
     setup = plant_setup.prepare(scenario)
-    budget.check(scenario, Path(out))
     cols = columns(scenario)
+    budget.check(scenario, Path(out), len(cols))
     wall0 = time.perf_counter()
     log = fmu_access.MessageLog()
     with RunWatch(not setup.isolate, Path(out), scenario.name, setup.info.name) as watch:
@@ -258,13 +260,18 @@ def _metrics(scenario, loop: _Loop, acc: MetricsAccumulator,
     n_ad = scenario.model.n_ad if scenario.law.adapts_dynamics else 0
     last_row = scenario.start_time + (loop.k - 1) * scenario.step if loop.k else None
     stopped = (failure[1] if failure[1] is not None else last_row) if failure else t_div
+    limit, why = loop.task_limit
+    verdict = cyc.STATUS_NAMES[code] if code else None
+    if code == cyc.TASK_ERROR_LIMIT:
+        verdict = f"{verdict} = {limit:.3g} m" + (f" ({why})" if why else "")
     return {
         "scenario": scenario.name,
         "law": scenario.law.name,
         "status": status,
-        "message": failure[0] if failure else (cyc.STATUS_NAMES[code] if code else None),
+        "message": failure[0] if failure else verdict,
         "stopped_at_s": stopped,
         "diverged_at_s": t_div,
+        "max_task_error_m": limit,
         **acc.result(),
         "final_ahat_d": loop.theta[:n_ad].tolist() if n_ad else None,
         "final_ahat_k": loop.theta[n_ad:].tolist(),

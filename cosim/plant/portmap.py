@@ -16,6 +16,9 @@ A port map is a TOML file::
     [parameters]                        # FMU parameter overrides the plant always needs
     [modes.velocity]                    # overrides for laws of one command kind
     input_mode = 1
+    [parameter_units."payload.length"]  # how a scenario's SI value of a parameter declared
+    unit = "mm"                         # in other units is converted (scale checked
+    scale = 0.001                       # against the FMU's factor)
 
 Signals: ``tau`` and ``qd_cmd`` (inputs; a law uses the one of its command kind) and
 ``q``, ``qd``, ``x``, ``xd`` (outputs, all required). The bundled plant's map is
@@ -38,7 +41,7 @@ from typing import Mapping
 import numpy as np
 
 from robocosim.errors import PortMapError
-from robocosim.keys import Key, Kind, Table, Text, read_all, unknown
+from robocosim.keys import Key, Kind, Number, Table, Text, read_all, unknown
 from robocosim.tomlio import load_toml
 
 INPUTS = ("tau", "qd_cmd")
@@ -64,6 +67,18 @@ class Port:
 
 
 @dataclass(frozen=True)
+class ParameterUnit:
+    """How a scenario's SI value of one FMU parameter is converted: SI = scale * FMU + offset."""
+
+    unit: str | None = None
+    scale: float = 1.0
+    offset: float = 0.0
+
+    def from_si(self, value: float) -> float:
+        return (float(value) - self.offset) / self.scale
+
+
+@dataclass(frozen=True)
 class PortMap:
     """Signals by name (:data:`INPUTS`, :data:`OUTPUTS`), start parameters, fixed overrides."""
 
@@ -73,6 +88,7 @@ class PortMap:
     parameters: Mapping[str, object] = field(default_factory=dict)
     modes: Mapping[str, Mapping[str, object]] = field(default_factory=dict)
     description: str = ""
+    parameter_units: Mapping[str, ParameterUnit] = field(default_factory=dict)
 
     def parameters_for(self, command: str) -> dict[str, object]:
         """The fixed overrides plus those of ``command``'s mode ("torque"/"velocity")."""
@@ -157,6 +173,18 @@ TOP = (
         "always needs", default={}),
     Key("modes", Table("[modes.torque], [modes.velocity]"), "FMU parameter overrides for the "
         "laws of one command kind (e.g. a drive's mode switch)", default={}),
+    Key("parameter_units", Table("[parameter_units.NAME] tables"), "how a scenario's SI "
+        "value of an FMU parameter declared in other units is converted (plant.parameters are "
+        "SI; [parameters] and [modes] are in the FMU's units)", default={}),
+)
+#: Keys of one [parameter_units.NAME] table.
+PARAMETER_UNIT = (
+    Key("unit", Text(), "the unit the FMU must declare for the parameter (checked)",
+        default=None, default_text="not checked"),
+    Key("scale", Number(), "SI value = scale * FMU value + offset; must equal the factor of "
+        "the unit the FMU declares", default=1.0),
+    Key("offset", Number(), "must equal the offset of the unit the FMU declares", "SI unit",
+        default=0.0),
 )
 #: Keys of one [signals.NAME] table.
 SIGNAL = (
@@ -230,7 +258,20 @@ def parse(data: Mapping, source: str) -> PortMap:
     start = read_all(top["start"], START, fail, "start.", {"n": sizes["q"]})
     return PortMap(source, signals, {k: v for k, v in start.items() if v is not None},
                    dict(top["parameters"]), {k: dict(v) for k, v in modes.items()},
-                   top["description"])
+                   top["description"], _parameter_units(top["parameter_units"], fail))
+
+
+def _parameter_units(table: Mapping, fail) -> dict[str, ParameterUnit]:
+    out = {}
+    for name, spec in table.items():
+        where = f"parameter_units.{name}"
+        if not isinstance(spec, Mapping):
+            fail(where, f"expected a table with scale (and unit, offset), got {spec!r}")
+        values = read_all(spec, PARAMETER_UNIT, fail, where + ".")
+        if values["scale"] == 0:
+            fail(where + ".scale", "expected a nonzero number, got 0")
+        out[name] = ParameterUnit(**values)
+    return out
 
 
 def load(path: str | Path | None = None) -> PortMap:
@@ -283,18 +324,21 @@ def variable_problems(portmap: PortMap, info, where: str, role: str,
     return problems
 
 
-def unit_problems(portmap: PortMap, info, signal: str) -> list[str]:
+def unit_problems(portmap: PortMap, info, signal: str, group: str | None = None) -> list[str]:
     """Where the units the FMU declares disagree with the map's ``unit`` and ``scale``.
 
     The FMU's unit definition (SI = factor * value + offset) must have the dimension of the
     signal and ``factor`` equal to the map's scale; a datum offset is the map's business.
+    ``group`` "start.q" checks the [start] parameters of ``signal`` instead of its
+    variables: they take the signal's values, scale and offset.
     """
     port, problems = portmap.signals[signal], []
-    for i, name in enumerate(port.variables):
+    names = portmap.start.get(signal, ()) if group else port.variables
+    where = f"{portmap.source}: {group or f'signals.{signal}'}"
+    for i, name in enumerate(names):
         var = info.variables.get(name)
         if var is None:
             continue
-        where = f"{portmap.source}: signals.{signal}"
         if port.unit is not None and (var.unit or "") != port.unit:
             problems.append(f"{where} expects {name!r} in {port.unit!r}, but {info.name} "
                             f"declares {var.unit!r}")
@@ -331,6 +375,10 @@ def check_against(portmap: PortMap, info, command: str) -> None:
             raise PortMapError(problems[0] + (f"; {HINT}" if missing else ""))
     for name in portmap.signals:
         problems = unit_problems(portmap, info, name)
+        if problems:
+            raise PortMapError(problems[0])
+    for name in portmap.start:
+        problems = unit_problems(portmap, info, name, f"start.{name}")
         if problems:
             raise PortMapError(problems[0])
     portmap.input_for(command)

@@ -8,8 +8,10 @@ from pathlib import Path
 import numpy as np
 
 from cosim import fmu as fmu_access
+from cosim.plant import parameters as plant_parameters
 from cosim.plant import portmap as portmaps
 from cosim.scenario import Scenario
+from cosim.scenario.resolve import origin_of
 from robocosim.errors import FmuOpenError, PortMapError, ScenarioError
 
 
@@ -98,17 +100,26 @@ def prepare(scenario: Scenario) -> PlantSetup:
     if n != scenario.model.n:
         raise PortMapError(f"{ports.source}: maps {n} joints; the robot model "
                            f"{scenario.model.name} has {scenario.model.n}")
-    parameters = {**ports.parameters_for(command), **scenario.plant["parameters"],
+    own = scenario.plant["parameters"]
+    parameters = {**ports.parameters_for(command), **own,
                   **ports.start_parameters(scenario.q0, scenario.qd0)}
     for name in parameters:
         var = info.variables.get(name)
         if var is None or var.causality != "parameter":
             kind = "no such variable" if var is None else f"causality {var.causality!r}"
-            if name in scenario.plant["parameters"]:
-                raise ScenarioError(f"{scenario.source}: plant.parameters.{name}: {info.name} "
-                                    f"has {kind}; expected a parameter")
+            if name in own:
+                raise ScenarioError(f"{origin_of(scenario, (f'plant.parameters.{name}',))}: "
+                                    f"plant.parameters.{name}: {info.name} has {kind}; "
+                                    f"expected a parameter")
             raise PortMapError(f"{ports.source}: [parameters] or [modes.{command}] sets "
                                f"{name!r}, but {info.name} has {kind}; expected a parameter")
+    for name in ports.parameter_units:
+        problem = plant_parameters.unit_problem(ports, info, name, ports.parameter_units[name])
+        if problem:
+            raise PortMapError(problem)
+    for name, value in own.items():
+        where = origin_of(scenario, (f"plant.parameters.{name}",))
+        parameters[name] = plant_parameters.to_fmu(name, value, info, ports, where)
     if interface == "CoSimulation":
         check_solver_step(scenario, info, parameters)
     isolate, why = isolation(scenario.plant["isolate"], info)

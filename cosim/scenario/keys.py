@@ -53,7 +53,9 @@ PLANT: tuple[Key, ...] = (
         "of an isolated FMU (a step, a read, its instantiation); beyond it the worker is "
         "stopped and the run ends as failed", "s", default=60.0),
     Key("parameters", Table("FMU parameter values (numbers or booleans)"), "FMU parameter "
-        "overrides by variable name, e.g. tool_mass = 1.5", default={}),
+        "values by variable name, in SI units, e.g. tool_mass = 1.5 (kg); one the FMU declares "
+        "in other units is converted as the port map's [parameter_units] says, and refused "
+        "without it", "SI", default={}),
 )
 
 #: Keys of [initial]; sizes from the robot model (n joints, p_d and p_k parameters).
@@ -69,7 +71,9 @@ INITIAL: tuple[Key, ...] = (
 #: Keys of [limits]: beyond any of them the run ends as diverged.
 LIMITS: tuple[Key, ...] = (
     Key("max_task_error_m", Number(positive=True), "|x - x_d| beyond which the run has "
-        "diverged", "m", default=10.0),
+        "diverged; by default relative to the task", "m", default=None,
+        default_text="5 x the largest of |x(t_0) - x_d(t_0)|, the trajectory's extent and "
+                     "0.1 m"),
     Key("max_joint_speed_rad_s", Number(positive=True), "|qd_i| beyond which the run has "
         "diverged", "rad/s", default=1000.0),
     Key("max_abs_command", Number(positive=True), "|u_i| beyond which the run has diverged "

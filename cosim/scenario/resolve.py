@@ -60,6 +60,10 @@ def show(value: Any) -> str:
     if isinstance(value, list):
         return "[" + ", ".join(json.dumps(v) if isinstance(v, str) else show(v)
                                for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{json.dumps(k)} = " + (json.dumps(v) if isinstance(v, str)
+                                                         else show(v))
+                               for k, v in value.items()) + "}"
     if isinstance(value, float) and not math.isfinite(value):
         return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
     return repr(value)
@@ -87,7 +91,9 @@ def resolve(raw: Mapping, source: str, base_dir: Path, *, default_name: str | No
         top["trajectory"], model.n, lambda key, message: fail(f"trajectory.{key}", message))
     data["trajectory"] = dict(top["trajectory"])
     q0, qd0, theta0, data["initial"] = _initial(top["initial"], model, spec, fail)
-    data["limits"] = read_all(top["limits"], keys.LIMITS, fail, "limits.")
+    # a limit computed by the master (the task-relative default) stays out of the table
+    data["limits"] = {k: v for k, v in read_all(top["limits"], keys.LIMITS, fail,
+                                                "limits.").items() if v is not None}
     data["max_data_bytes"] = top["max_data_bytes"]
     return Scenario(source, Path(base_dir), data, model, spec, params, trajectory, theta0, q0,
                     qd0, dict(overrides or {}), label)

@@ -50,6 +50,7 @@ from pathlib import Path
 from typing import Any
 
 from cosim import scenario as scenarios
+from cosim.scenario.keys import LIMITS
 from cosim.sweep import draws
 from robocosim.errors import ScenarioError, SweepError
 from robocosim.keys import Key, Number, PlainName, Strings, Table, Text, read_all
@@ -255,6 +256,8 @@ def _check_key(base: scenarios.Scenario, key: str, ref: str, fail) -> None:
         known = rest[1] in _fmu_parameters(base, fail)
     elif head == "plant" and len(rest) == 1:
         known = rest[0] in scenarios.PLANT_KEYS - {"parameters"}
+    elif head == "limits" and len(rest) == 1:
+        known = rest[0] in {k.name for k in LIMITS}
     elif head == "law" and len(rest) == 1:
         known = rest[0] == "name" or rest[0] in base.law.gain_names
     elif head == "trajectory" and len(rest) == 1:

@@ -11,7 +11,7 @@ import pytest
 
 from cosim import api
 from cosim.cli import main
-from cosim.master import budget
+from cosim.master import budget, columns
 from robocosim.errors import ScenarioError
 
 SHORT = {"duration": 1.0, "error_window": [0.5, 1.0]}
@@ -29,7 +29,8 @@ def test_a_run_of_a_trillion_seconds_is_refused_at_once(tmp_path, capsys):
 
 
 def test_the_limit_is_a_scenario_key(tmp_path):
-    rows, size = budget.estimate(api.load_scenario("controller1", SHORT))
+    sc = api.load_scenario("controller1", SHORT)
+    rows, size = budget.estimate(sc, len(columns(sc)))
     assert rows == 201 and size == 201 * 34 * 8
     tight = api.load_scenario("controller1", {**SHORT, "max_data_bytes": size - 1})
     with pytest.raises(ScenarioError, match=r"max_data_bytes: the run would write about 54.7 kB"
@@ -45,7 +46,7 @@ def test_the_estimate_bounds_what_is_written(tmp_path):
     sc = api.load_scenario("controller1", {"duration": 20.0, "error_window": [10.0, 20.0]})
     result = api.run(sc, tmp_path / "run", report=False)
     written = sum(p.stat().st_size for p in (tmp_path / "run" / "timeseries").iterdir())
-    rows, size = budget.estimate(sc)
+    rows, size = budget.estimate(sc, len(columns(sc)))
     assert result.metrics["rows"] == rows
     assert 0.5 * size < written <= size
 

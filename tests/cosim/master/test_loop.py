@@ -122,7 +122,7 @@ def test_divergence_limits_come_from_the_scenario(tmp_path):
     sc = api.load_scenario("controller1", {"limits.max_task_error_m": 0.05})
     m = api.run(sc, tmp_path / "run").metrics
     assert m["status"] == "diverged"
-    assert m["message"] == "|x - x_d| beyond limits.max_task_error_m"
+    assert m["message"] == "|x - x_d| beyond limits.max_task_error_m = 0.05 m"
     # the initial error is 0.06 m: the very first sample is beyond a 0.05 m limit
     assert m["diverged_at_s"] == 0.0
 

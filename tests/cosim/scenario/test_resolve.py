@@ -64,8 +64,8 @@ def test_valid_scenario_fills_its_defaults(tmp_path):
                                 "isolate": "auto", "step_timeout_s": 60.0, "parameters": {}}
     assert sc.data["error_window"] == [0.6, 1.0]
     assert sc.data["initial"]["ahat_d"] == [0.0] * 4
-    assert sc.data["limits"] == {"max_task_error_m": 10.0, "max_joint_speed_rad_s": 1000.0,
-                                 "max_abs_command": 1.0e6}
+    # the task-error limit is relative to the task: the master computes it
+    assert sc.data["limits"] == {"max_joint_speed_rad_s": 1000.0, "max_abs_command": 1.0e6}
     assert sc.steps == 200
 
 

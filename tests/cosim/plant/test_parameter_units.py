@@ -1,0 +1,83 @@
+"""plant.parameters values are SI, and are checked against the units the FMU declares, as
+signals are: a value for a variable declared in other units is converted only when the port
+map says how ([parameter_units.NAME], its scale checked against the FMU's factor), and is
+refused otherwise, with the reason. The port map's own [parameters] and [modes] are the
+FMU's units, as its author wrote them for that FMU."""
+
+from __future__ import annotations
+
+import pytest
+
+from cosim import api
+from cosim.plant import setup
+from robocosim.errors import PortMapError, ScenarioError
+from tests.cosim.conftest import VENDOR_PORTS
+
+SHORT = {"duration": 0.05, "error_window": [0.0, 0.05]}
+
+
+def _setup(test_fmus, ports, **parameters):  # names with dots: **{...}
+    sc = api.load_scenario("controller1", {
+        **SHORT, "plant.fmu": str(test_fmus["VendorArm"]), "plant.ports": str(ports),
+        "plant.parameters": parameters})
+    return setup.prepare(sc)
+
+
+def _map_with(tmp_path, extra: str):
+    path = tmp_path / "ports.toml"
+    path.write_text(VENDOR_PORTS.read_text() + "\n" + extra)
+    return path
+
+
+def test_an_si_value_for_a_millimetre_parameter_is_refused_with_the_reason(test_fmus):
+    with pytest.raises(ScenarioError, match=(
+            r'--set plant.parameters=\{"payload.length" = 1.6\}: plant.parameters.'
+            r"payload.length: 1.6 "
+            r"is SI \(m\), but VendorArm.fmu declares payload.length in 'mm' = 0.001 m; say in "
+            r"the port map how to convert it \(\[parameter_units.\"payload.length\"\] scale = "
+            r"0.001\), or give the FMU's own parameters in the port map's \[parameters\]")):
+        _setup(test_fmus, VENDOR_PORTS, **{"payload.length": 1.6})
+
+
+def test_the_port_maps_say_converts_it(test_fmus, tmp_path):
+    ports = _map_with(tmp_path, '[parameter_units."payload.length"]\nunit = "mm"\n'
+                                'scale = 0.001\n')
+    done = _setup(test_fmus, ports, **{"payload.length": 1.6})
+    assert done.parameters["payload.length"] == pytest.approx(1600.0, rel=1e-12)
+
+
+def test_a_scale_other_than_the_fmus_factor_is_refused(test_fmus, tmp_path):
+    ports = _map_with(tmp_path, '[parameter_units."payload.length"]\nscale = 0.01\n')
+    with pytest.raises(PortMapError, match=r"parameter_units.payload.length.scale: 0.01 for "
+                                           r"'payload.length', but VendorArm.fmu defines 'mm' "
+                                           r"as 0.001; expected scale = 0.001"):
+        _setup(test_fmus, ports, **{"payload.length": 1.6})
+
+
+def test_parameters_in_si_units_pass_unchanged(test_fmus):
+    done = _setup(test_fmus, VENDOR_PORTS, **{"payload.mass": 2.5, "drive.kv": 150.0})
+    assert done.parameters["payload.mass"] == 2.5 and done.parameters["drive.kv"] == 150.0
+
+
+def test_the_map_s_own_parameters_are_the_fmus_units(test_fmus, tmp_path):
+    ports = _map_with(tmp_path, "")
+    text = ports.read_text().replace('[modes.torque]', '[parameters]\n"payload.length" = '
+                                                      '1600.0\n\n[modes.torque]')
+    ports.write_text(text)
+    assert _setup(test_fmus, ports).parameters["payload.length"] == 1600.0
+
+
+def test_start_parameters_are_unit_checked_like_their_signal(test_fmus, tmp_path):
+    text = VENDOR_PORTS.read_text().replace('qd = ["axis[1].speed0", "axis[2].speed0"]',
+                                            'qd = ["payload.length", "axis[2].speed0"]')
+    ports = tmp_path / "ports.toml"
+    ports.write_text(text)
+    with pytest.raises(PortMapError, match=r"start.qd expects 'payload.length' in 'deg/s', "
+                                           r"but VendorArm.fmu declares 'mm'"):
+        _setup(test_fmus, ports)
+    ports.write_text(text.replace('unit = "deg/s"\nscale = 0.017453292519943295\n\n[signals.x]',
+                                  'scale = 0.017453292519943295\n\n[signals.x]'))
+    with pytest.raises(PortMapError, match=r"start.qd: 'payload.length' is in 'mm', which "
+                                           r"VendorArm.fmu defines as \{'m': 1\}; qd needs "
+                                           r"rad/s"):
+        _setup(test_fmus, ports)
