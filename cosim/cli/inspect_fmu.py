@@ -17,12 +17,39 @@ def _fmt(value) -> str:
     return "" if value is None else str(value)
 
 
+def _units(info) -> list[str]:
+    """Each unit the FMU defines, with its factor and offset to SI (what a port map's scale
+    and offset must be)."""
+    if not info.units:
+        return []
+    width = max(len(name) for name in info.units)
+    lines = ["  units (SI value = factor * value + offset):"]
+    for unit in info.units.values():
+        offset = f" + {unit.offset:.6g}" if unit.offset else ""
+        lines.append(f"    {unit.name:<{width}} = {unit.factor:.6g} {unit.si}{offset}")
+    return lines
+
+
+def _table(info) -> list[str]:
+    rows = [("name", "causality", "variability", "type", "dims", "unit", "start",
+             "description")]
+    order = {"input": 0, "output": 1, "parameter": 2}
+    for v in sorted(info.variables.values(), key=lambda v: (order.get(v.causality, 3),
+                                                           v.value_reference)):
+        dims = f"[{', '.join(v.dimensions)}]" if v.dimensions else ""
+        rows.append((v.name, v.causality, v.variability, v.type, dims, _fmt(v.unit),
+                     _fmt(v.start), _fmt(v.description)))
+    widths = [max(len(r[i]) for r in rows) for i in range(7)]
+    return ["  " + "  ".join(c.ljust(w) for c, w in zip(r[:7], widths)) + "  " + r[7]
+            for r in rows]
+
+
 def run(args) -> int:
-    from cosim.fmu import read_info
+    from cosim.fmu import interfaces_text, read_info
 
     info = read_info(args.fmu)
     print(f"{info.name}: model {info.model_name!r}, FMI {info.fmi_version}")
-    print(f"  interfaces: {', '.join(info.interfaces) or 'none'}")
+    print(f"  interfaces: {interfaces_text(info)}")
     print(f"  GUID: {info.guid}")
     print(f"  SHA-256: {info.sha256}")
     if info.generation_tool:
@@ -32,14 +59,9 @@ def run(args) -> int:
     if info.default_step:
         print(f"  default step: {info.default_step} s")
     print(f"  can get/set FMU state: {'yes' if info.can_get_set_state else 'no'}")
-    rows = [("name", "causality", "variability", "type", "unit", "start", "description")]
-    order = {"input": 0, "output": 1, "parameter": 2}
-    for v in sorted(info.variables.values(), key=lambda v: (order.get(v.causality, 3),
-                                                           v.value_reference)):
-        rows.append((v.name, v.causality, v.variability, v.type, _fmt(v.unit), _fmt(v.start),
-                     _fmt(v.description)))
-    widths = [max(len(r[i]) for r in rows) for i in range(6)]
+    for line in _units(info):
+        print(line)
     print()
-    for r in rows:
-        print("  " + "  ".join(c.ljust(w) for c, w in zip(r[:6], widths)) + "  " + r[6])
+    for line in _table(info):
+        print(line)
     return 0

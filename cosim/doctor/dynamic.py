@@ -3,9 +3,11 @@
 In order, in one worker (:class:`cosim.fmu.isolated.Worker`): instantiate and initialise;
 a few steps with zero input (zero in SI units, converted by the port map); free and
 instantiate again from the same loaded binary, and get the same initial outputs; two runs,
-one instance after the other, give bit-identical outputs; the cost per step, timed in the worker (in-process cost)
-and through the worker (isolated cost); and no non-finite output anywhere. A crash ends the
-worker: the checks after it are skipped.
+one instance after the other, give bit-identical outputs; the cost per step, timed in the
+worker (in-process cost) and through the worker (isolated cost); and no non-finite output
+anywhere. A crash ends the worker, and after a call that failed the FMI standard allows no
+more than freeing the instance: either way the checks after it are skipped, "after the
+failure above", instead of reporting failures of calls that should not have been made.
 """
 
 from __future__ import annotations
@@ -95,10 +97,8 @@ def run(target: Target, options: Options) -> list[Row]:
                 rows.append(check(probe))
             except RobocosimError as exc:
                 crashed = not probe.worker.alive
-                if crashed:
-                    probe.stopped = f"the FMU crashed in {name}"
-                elif probe.plant is None:
-                    probe.stopped = "no instance to check"
+                probe.stopped = (f"the FMU crashed in {name}" if crashed else
+                                 "after the failure above")
                 rows.append(Row(name, FAIL, str(exc), TODO_CRASH if crashed else TODO_ERROR))
     finally:
         probe.close()
@@ -180,6 +180,8 @@ def _cost(p: _Probe, steps: int) -> Row:
 
 
 def _finite(p: _Probe) -> Row:
+    if not p.steps:
+        return Row(CHECKS[5], SKIP, "no communication point was reached: nothing to check")
     if p.nonfinite:
         return Row(CHECKS[5], FAIL, f"non-finite outputs at {'; '.join(p.nonfinite)}",
                    "a run with this FMU ends as diverged there: check its parameters and "

@@ -15,6 +15,18 @@ from cosim.fmu.logger import MessageLog
 from robocosim.errors import FmuOpenError
 
 INTERFACES = ("auto", "CoSimulation", "ModelExchange")
+#: Why an FMU with only FMI 3.0's Scheduled Execution interface cannot run here.
+SCHEDULED_UNSUPPORTED = ("not supported: robocosim steps an FMU at fixed communication "
+                         "points; a Scheduled Execution FMU is run by an external scheduler's "
+                         "clock ticks")
+
+
+def interfaces_text(info: FmuInfo) -> str:
+    """The interfaces ``info`` declares, the unsupported one with why: for inspect."""
+    names = list(info.interfaces)
+    if info.scheduled_execution:
+        names.append(f"ScheduledExecution ({SCHEDULED_UNSUPPORTED})")
+    return ", ".join(names) or "none"
 
 
 def choose_interface(info: FmuInfo, requested: str = "auto") -> str:
@@ -29,6 +41,10 @@ def choose_interface(info: FmuInfo, requested: str = "auto") -> str:
         raise FmuOpenError(f"interface {requested!r}: expected one of {list(INTERFACES)}",
                            fmu=info.name)
     if requested == "auto":
+        if not info.interfaces and info.scheduled_execution:
+            raise FmuOpenError(f"declares only the Scheduled Execution interface "
+                               f"({SCHEDULED_UNSUPPORTED}); expected Co-Simulation or Model "
+                               f"Exchange", fmu=info.name)
         if not info.interfaces:
             raise FmuOpenError("declares neither a Co-Simulation nor a Model Exchange "
                                "interface", fmu=info.name)
@@ -89,4 +105,5 @@ def __getattr__(name):
 
 
 __all__ = ["FmuInfo", "VariableInfo", "UnitInfo", "MessageLog", "CoSimPlant", "open_plant",
-           "read_info", "sha256_of", "validate", "choose_interface", "INTERFACES"]
+           "read_info", "sha256_of", "validate", "choose_interface", "interfaces_text",
+           "INTERFACES", "SCHEDULED_UNSUPPORTED"]

@@ -32,6 +32,7 @@ class VariableInfo:
     unit: str | None
     start: object
     description: str | None
+    dimensions: tuple[str, ...] = ()   # an array's (FMI 3.0 <Dimension>): sizes or names
 
 
 @dataclass(frozen=True)
@@ -42,6 +43,13 @@ class UnitInfo:
     exponents: dict[str, int]      # kg, m, s, A, K, mol, cd, rad -> exponent (nonzero only)
     factor: float = 1.0
     offset: float = 0.0
+
+    @property
+    def si(self) -> str:
+        """The SI unit it is a multiple of: ``{"kg": 1, "m": 2, "s": -2}`` -> "kg.m2.s-2"."""
+        parts = [k if self.exponents[k] == 1 else f"{k}{self.exponents[k]}"
+                 for k in _BASE if k in self.exponents]
+        return ".".join(parts) or "1"
 
 
 @dataclass(frozen=True)
@@ -64,6 +72,7 @@ class FmuInfo:
     n_event_indicators: int = 0          # event indicators declared (FMI 2.0)
     units: dict[str, UnitInfo] = field(default_factory=dict, repr=False)   # with a BaseUnit
     members: tuple[str, ...] = field(default=(), repr=False)               # archive entries
+    scheduled_execution: str | None = None   # FMI 3.0 Scheduled Execution (not supported)
 
     @property
     def name(self) -> str:
@@ -144,13 +153,21 @@ def _units(md) -> dict[str, UnitInfo]:
     return out
 
 
+def _dimensions(variable) -> tuple[str, ...]:
+    """Each dimension of an array: its fixed size, or the name of the variable holding it."""
+    return tuple(str(d.start) if d.start is not None else
+                 (d.variable.name if d.variable is not None else f"vr {d.valueReference}")
+                 for d in getattr(variable, "dimensions", None) or ())
+
+
 def _info_from(path: Path, md, members: tuple[str, ...] = ()) -> FmuInfo:
     variables = {
         v.name: VariableInfo(v.name, v.valueReference, v.type, v.causality, v.variability,
                              v.unit or (v.declaredType.unit if v.declaredType else None),
-                             v.start, v.description)
+                             v.start, v.description, _dimensions(v))
         for v in md.modelVariables
     }
+    scheduled = getattr(md, "scheduledExecution", None)
     cs, me = md.coSimulation, md.modelExchange
     default = md.defaultExperiment
     return FmuInfo(
@@ -170,6 +187,7 @@ def _info_from(path: Path, md, members: tuple[str, ...] = ()) -> FmuInfo:
         n_event_indicators=int(md.numberOfEventIndicators or 0),
         units=_units(md),
         members=members,
+        scheduled_execution=scheduled.modelIdentifier if scheduled else None,
     )
 
 

@@ -20,7 +20,7 @@ from cosim.fmu import logger
 from cosim.fmu.archive import FmuInfo, extract, remove
 from robocosim.errors import FmuError, FmuOpenError
 
-WARNING, FATAL = 1, 4
+WARNING, ERROR, FATAL = 1, 3, 4
 REAL_TYPES = {"Real", "Float64", "Float32"}
 INT_TYPES = {"Integer", "Int32", "Int64", "Int16", "Int8", "UInt32", "UInt16", "UInt8",
              "Enumeration"}
@@ -52,7 +52,8 @@ class PlantInstance(ABC):
         self.time = start_time
         self.fmi3 = info.fmi_version.startswith("3")
         self.prefix = "fmi3" if self.fmi3 else "fmi2"
-        self._fmu, self._fatal = None, False
+        self._fmu, self._fatal, self._error = None, False, False
+        self._mark = 0                  # log lines before the current call (MessageLog.count)
         self._ports, self._parameters = (tuple(inputs), tuple(outputs)), dict(parameters or {})
         self._dir = extract(info)
         try:
@@ -63,6 +64,7 @@ class PlantInstance(ABC):
             raise
 
     def _start(self, start_time: float) -> None:
+        self._mark = self.log.count
         self._open()
         self._bind(*self._ports)
         self._set_parameters(self._parameters, start_time)
@@ -75,6 +77,11 @@ class PlantInstance(ABC):
         if self._fatal:
             raise FmuError("returned FATAL before: no further call is allowed",
                            fmu=self.info.name, function=f"{self.prefix}FreeInstance")
+        if self._error:
+            raise FmuError(f"returned ERROR before: only {self.prefix}FreeInstance is allowed "
+                           f"on this instance", fmu=self.info.name,
+                           function=f"{self.prefix}Terminate")
+        self._mark = self.log.count
         try:
             self._fmu.terminate()
         except FMICallException as exc:
@@ -93,10 +100,13 @@ class PlantInstance(ABC):
 
     def fail(self, function: str, status: int | None, time: float | None,
              kind: type[FmuError] = FmuError) -> FmuError:
-        """The exception for ``function`` having returned ``status`` at ``time``."""
+        """The exception for ``function`` having returned ``status`` at ``time``, quoting
+        what the FMU logged during that call; after ERROR (or FATAL) the instance may only be
+        freed (or not even that)."""
         self._fatal = self._fatal or status == FATAL
+        self._error = self._error or (status is not None and status >= ERROR)
         label = logger._label(status) if status is not None else "failed"
-        detail = self.log.recent_problems()
+        detail = self.log.since(self._mark)
         return kind(f"returned {label}" + (f"; the FMU logged: {detail}" if detail else ""),
                     fmu=self.info.name, function=function, time=time)
 
@@ -137,6 +147,10 @@ class PlantInstance(ABC):
             if var.type not in REAL_TYPES:
                 raise FmuOpenError(f"variable {name!r} is {var.type}, expected one of "
                                    f"{sorted(REAL_TYPES)} for {role}", fmu=self.info.name)
+            if var.dimensions:
+                raise FmuOpenError(f"variable {name!r} is an array of size "
+                                   f"{' x '.join(var.dimensions)}; expected a scalar for {role}",
+                                   fmu=self.info.name)
             out.append(var.value_reference)
         return out
 
@@ -178,6 +192,7 @@ class PlantInstance(ABC):
 
     def read(self) -> None:
         """Fill ``y`` with the outputs at the current communication point."""
+        self._mark = self.log.count
         n = len(self._y_c)
         if self.fmi3:
             status = self._get(self._comp, self._vr_out, n, self._y_c, n)
@@ -188,6 +203,7 @@ class PlantInstance(ABC):
 
     def write(self) -> None:
         """Send ``u`` to the FMU's inputs."""
+        self._mark = self.log.count
         n = len(self._u_c)
         if self.fmi3:
             status = self._set(self._comp, self._vr_in, n, self._u_c, n)
@@ -204,8 +220,9 @@ class PlantInstance(ABC):
     def close(self) -> None:
         """Terminate and free the instance, remove its folder (idempotent).
 
-        After a fatal status the FMI standard allows no further call, not even a free: the
-        instance is then leaked on purpose, with its callbacks kept alive.
+        After an error status the instance is only freed, not terminated; after a fatal one
+        the FMI standard allows no further call, not even a free: the instance is then leaked
+        on purpose, with its callbacks kept alive.
         """
         self._release_solver()
         f, self._fmu = self._fmu, None
@@ -213,7 +230,8 @@ class PlantInstance(ABC):
             logger.keep_alive(self, f)
             f = None
         if f is not None and f.component:
-            for call in (f.terminate, f.freeInstance):
+            calls = (f.freeInstance,) if self._error else (f.terminate, f.freeInstance)
+            for call in calls:
                 try:
                     call()
                 except Exception:

@@ -31,6 +31,7 @@ class MessageLog:
         self.sink = sink
         self.limit: int | None = None
         self.written = 0
+        self.count = 0                 # lines added so far (a mark for :meth:`since`)
 
     def add(self, status: int, category: bytes | None, message: bytes | None) -> None:
         try:
@@ -38,6 +39,7 @@ class MessageLog:
             cat = (category or b"").decode("utf-8", "replace")
             line = f"[{_label(status)}] {cat + ': ' if cat else ''}{text}"
             self.messages.append(line)
+            self.count += 1
             self._copy(line)
         except Exception:  # a logger must never raise into the FMU
             pass
@@ -65,6 +67,7 @@ class MessageLog:
     def add_line(self, line: str) -> None:
         """Add a line formatted by another MessageLog (e.g. in a worker process)."""
         self.messages.append(line)
+        self.count += 1
         if self.sink is not None:
             self._copy(line)
             self.sink.flush()
@@ -78,6 +81,13 @@ class MessageLog:
                 if len(found) == limit:
                     break
         return " | ".join(reversed(found)) or None
+
+    def since(self, mark: int, limit: int = 3) -> str | None:
+        """The latest ``limit`` messages worse than OK among those added after ``mark`` (a
+        :attr:`count` taken before a call: what that call logged), joined; or None."""
+        new = list(self.messages)[-(self.count - mark):] if self.count > mark else []
+        problems = [line for line in new if not line.startswith("[OK]")]
+        return " | ".join(problems[-limit:]) or None
 
     def last_problem(self) -> str | None:
         """The latest message logged with a status worse than OK, if any."""

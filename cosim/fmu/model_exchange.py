@@ -150,6 +150,7 @@ class MEPlant(PlantInstance):
 
     def step(self, t: float, h: float) -> None:
         """Integrate from communication point ``t`` to ``t + h`` (s), inputs held."""
+        self._mark = self.log.count
         if abs(t - self.time) > TIME_TOLERANCE * max(1.0, abs(t)):
             raise FmuError(f"unexpected communication point {t!r} s: expected {self.time!r} s, "
                            f"the end of the previous step", fmu=self.info.name,

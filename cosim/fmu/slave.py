@@ -71,6 +71,7 @@ class CoSimPlant(PlantInstance):
 
     def step(self, t: float, h: float) -> None:
         """Advance from communication point ``t`` by ``h`` (s)."""
+        self._mark = self.log.count
         if self.fmi3:
             status = self._do(self._comp, t, h, True, *self._do_extra)
             if status <= WARNING and self._flags[1].value:

@@ -19,13 +19,6 @@ from cosim.plant.portmap import ParameterUnit, PortMap
 from robocosim.errors import PortMapError, ScenarioError
 
 REAL_TYPES = ("Real", "Float64", "Float32")
-_BASE = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
-
-
-def si_text(exponents: dict[str, int]) -> str:
-    """The SI unit of ``exponents``: ``{"kg": 1, "m": 2, "s": -2}`` -> "kg.m2.s-2"."""
-    parts = [k if exponents[k] == 1 else f"{k}{exponents[k]}" for k in _BASE if k in exponents]
-    return ".".join(parts) or "1"
 
 
 def to_fmu(name: str, value, info, ports: PortMap, where: str):
@@ -47,7 +40,7 @@ def to_fmu(name: str, value, info, ports: PortMap, where: str):
     if say is None:
         if unit.factor == 1.0 and unit.offset == 0.0:
             return value
-        si = si_text(unit.exponents)
+        si = unit.si
         offset = f" + {unit.offset!r}" if unit.offset else ""
         how = f"scale = {unit.factor!r}" + (f", offset = {unit.offset!r}" if offset else "")
         raise ScenarioError(

@@ -24,11 +24,9 @@ Signals: ``tau`` and ``qd_cmd`` (inputs; a law uses the one of its command kind)
 ``q``, ``qd``, ``x``, ``xd`` (outputs, all required). The bundled plant's map is
 ``cosim/plant/portmaps/planar2r.toml``.
 
-:func:`check_against` checks a map against an FMU's description (no binary loaded): every
-mapped variable exists with the causality, type and variability of its role, and where the
-FMU defines a variable's unit (``<Unit><BaseUnit factor=.../>``) it has the signal's
-dimension and its factor is the map's ``scale``, so that degrees mapped with scale 1 are
-refused. A datum offset (an encoder zero) is the map's own ``offset``.
+:func:`cosim.plant.fit.check_against` checks a map against an FMU's description (no
+binary loaded). A map names each variable once (the same input may serve both command
+kinds, only one of which a run uses).
 """
 
 from __future__ import annotations
@@ -256,9 +254,32 @@ def parse(data: Mapping, source: str) -> PortMap:
         fail("signals", f"signals have different sizes {sizes}; every signal has one "
                         f"variable per joint (= per task coordinate)")
     start = read_all(top["start"], START, fail, "start.", {"n": sizes["q"]})
+    _named_once(signals, {k: v for k, v in start.items() if v is not None}, fail)
     return PortMap(source, signals, {k: v for k, v in start.items() if v is not None},
                    dict(top["parameters"]), {k: dict(v) for k, v in modes.items()},
                    top["description"], _parameter_units(top["parameter_units"], fail))
+
+
+def _named_once(signals: Mapping[str, Port], start: Mapping[str, tuple], fail) -> None:
+    """Refuse a variable named twice: in one signal, in two outputs, in two [start] keys.
+    (tau and qd_cmd may share variables: a run uses one of them.)"""
+    groups = [(f"signals.{n}", signals[n].variables) for n in OUTPUTS]
+    groups += [(f"signals.{n}", signals[n].variables) for n in INPUTS if n in signals]
+    groups += [(f"start.{k}", names) for k, names in start.items()]
+    for where, names in groups:
+        twice = sorted({v for v in names if names.count(v) > 1})
+        if twice:
+            fail(where, f"maps {twice[0]!r} twice; a variable carries one signal of one joint")
+    for family in (OUTPUTS, tuple(start)):
+        seen: dict[str, str] = {}
+        for where, names in groups:
+            if where.split(".", 1)[1] not in family:
+                continue
+            for v in names:
+                if v in seen:
+                    fail(where, f"{seen[v]} and {where} both map {v!r}; a variable carries "
+                                f"one signal")
+                seen[v] = where
 
 
 def _parameter_units(table: Mapping, fail) -> dict[str, ParameterUnit]:
@@ -278,107 +299,3 @@ def load(path: str | Path | None = None) -> PortMap:
     """Load a port map file (the bundled plant's when ``path`` is None)."""
     path = Path(path) if path is not None else BUNDLED
     return parse(load_toml(path, PortMapError), str(path))
-
-
-#: Each signal's SI unit as exponents of the SI base units (FMI BaseUnit), radians aside.
-SI_DIMENSIONS = {"tau": {"kg": 1, "m": 2, "s": -2}, "qd_cmd": {"s": -1}, "q": {},
-                 "qd": {"s": -1}, "x": {"m": 1}, "xd": {"m": 1, "s": -1}}
-#: Allowed (causalities, variabilities) of what a port map names.
-ROLES = {"input": (("input",), ("continuous", "discrete")),
-         "output": (("output", "local"), ("continuous", "discrete")),
-         "start": (("parameter",), ("fixed", "tunable"))}
-HINT = ("write a port map for this FMU (the bundled plant's, cosim/plant/portmaps/planar2r.toml, is "
-        "the documented example) and pass it with --ports or plant.ports")
-
-
-def groups(portmap: PortMap) -> list[tuple[str, str, tuple[str, ...]]]:
-    """(where, role, variables) of everything the map names: signals, then start values."""
-    out = [(f"signals.{name}", "input", portmap.signals[name].variables)
-           for name in INPUTS if name in portmap.signals]
-    out += [(f"signals.{name}", "output", portmap.signals[name].variables) for name in OUTPUTS]
-    out += [(f"start.{key}", "start", names) for key, names in portmap.start.items()]
-    return out
-
-
-def variable_problems(portmap: PortMap, info, where: str, role: str,
-                      names: tuple[str, ...]) -> list[str]:
-    """What is wrong with the FMU variables of one group (empty: nothing)."""
-    causalities, variabilities = ROLES[role]
-    problems = []
-    for name in names:
-        var = info.variables.get(name)
-        if var is None:
-            problems.append(f"{portmap.source}: {where} maps {name!r}, but {info.name} has no "
-                            f"such variable")
-        elif var.causality not in causalities:
-            problems.append(f"{portmap.source}: {where} maps {name!r}, which has causality "
-                            f"{var.causality!r} in {info.name}; expected "
-                            f"{' or '.join(causalities)}")
-        elif var.type not in ("Real", "Float64"):
-            problems.append(f"{portmap.source}: {where} maps {name!r} of type {var.type}; "
-                            f"expected Real (FMI 2.0) or Float64 (FMI 3.0)")
-        elif var.variability not in variabilities:
-            problems.append(f"{portmap.source}: {where} maps {name!r}, which has variability "
-                            f"{var.variability!r} in {info.name}; expected "
-                            f"{' or '.join(variabilities)}")
-    return problems
-
-
-def unit_problems(portmap: PortMap, info, signal: str, group: str | None = None) -> list[str]:
-    """Where the units the FMU declares disagree with the map's ``unit`` and ``scale``.
-
-    The FMU's unit definition (SI = factor * value + offset) must have the dimension of the
-    signal and ``factor`` equal to the map's scale; a datum offset is the map's business.
-    ``group`` "start.q" checks the [start] parameters of ``signal`` instead of its
-    variables: they take the signal's values, scale and offset.
-    """
-    port, problems = portmap.signals[signal], []
-    names = portmap.start.get(signal, ()) if group else port.variables
-    where = f"{portmap.source}: {group or f'signals.{signal}'}"
-    for i, name in enumerate(names):
-        var = info.variables.get(name)
-        if var is None:
-            continue
-        if port.unit is not None and (var.unit or "") != port.unit:
-            problems.append(f"{where} expects {name!r} in {port.unit!r}, but {info.name} "
-                            f"declares {var.unit!r}")
-        unit = info.units.get(var.unit) if var.unit else None
-        if unit is None:
-            continue
-        dims = {k: v for k, v in unit.exponents.items() if k != "rad"}
-        if dims != SI_DIMENSIONS[signal]:
-            problems.append(f"{where}: {name!r} is in {unit.name!r}, which {info.name} defines "
-                            f"as {unit.exponents or 'dimensionless'}; {signal} needs "
-                            f"{SI_UNITS[signal]}")
-        elif not np.isclose(port.scale[i], unit.factor, rtol=1e-9, atol=0.0):
-            problems.append(f"{where}.scale: {float(port.scale[i])!r} for {name!r}, but "
-                            f"{info.name} defines {unit.name!r} as {unit.factor!r} {SI_UNITS[signal]}; "
-                            f"expected scale = {unit.factor!r}")
-    return problems
-
-
-def check_against(portmap: PortMap, info, command: str) -> None:
-    """Check that ``info`` (an FmuInfo) has every mapped variable, in the right role and unit.
-
-    Inputs must be causality ``input``, outputs ``output`` (or ``local``), start values
-    ``parameter``; all Real/Float64; units as :func:`unit_problems` checks them.
-
-    Raises
-    ------
-    PortMapError
-        The first problem found, naming the map, the key, the variable and what was expected.
-    """
-    for where, role, names in groups(portmap):
-        problems = variable_problems(portmap, info, where, role, names)
-        if problems:
-            missing = "has no such variable" in problems[0]
-            raise PortMapError(problems[0] + (f"; {HINT}" if missing else ""))
-    for name in portmap.signals:
-        problems = unit_problems(portmap, info, name)
-        if problems:
-            raise PortMapError(problems[0])
-    for name in portmap.start:
-        problems = unit_problems(portmap, info, name, f"start.{name}")
-        if problems:
-            raise PortMapError(problems[0])
-    portmap.input_for(command)

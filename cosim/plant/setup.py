@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from cosim import fmu as fmu_access
+from cosim.plant import fit
 from cosim.plant import parameters as plant_parameters
 from cosim.plant import portmap as portmaps
 from cosim.scenario import Scenario
@@ -95,7 +96,7 @@ def prepare(scenario: Scenario) -> PlantSetup:
     check_binary(info, interface)
     ports = portmaps.load(scenario.ports_path())
     command = scenario.law.command
-    portmaps.check_against(ports, info, command)
+    fit.check_against(ports, info, command, interface)
     n = len(ports.signals["q"].variables)
     if n != scenario.model.n:
         raise PortMapError(f"{ports.source}: maps {n} joints; the robot model "
@@ -107,12 +108,15 @@ def prepare(scenario: Scenario) -> PlantSetup:
         var = info.variables.get(name)
         if var is None or var.causality != "parameter":
             kind = "no such variable" if var is None else f"causality {var.causality!r}"
+            why = (f" ({fit.STRUCTURAL})" if var is not None and
+                   var.causality == "structuralParameter" else "")
             if name in own:
                 raise ScenarioError(f"{origin_of(scenario, (f'plant.parameters.{name}',))}: "
                                     f"plant.parameters.{name}: {info.name} has {kind}; "
-                                    f"expected a parameter")
+                                    f"expected a parameter{why}")
             raise PortMapError(f"{ports.source}: [parameters] or [modes.{command}] sets "
-                               f"{name!r}, but {info.name} has {kind}; expected a parameter")
+                               f"{name!r}, but {info.name} has {kind}; expected a "
+                               f"parameter{why}")
     for name in ports.parameter_units:
         problem = plant_parameters.unit_problem(ports, info, name, ports.parameter_units[name])
         if problem:

@@ -25,9 +25,9 @@ def test_bundled_fmu_passes_every_check_and_exits_0(bundled_fmus, capsys):
     out = capsys.readouterr().out
     assert code == 0, out
     results = [line.split()[0] for line in out.splitlines()[1:-1] if not line.startswith(" ")]
-    assert results == ["pass"] * 27
+    assert results == ["pass"] * 29
     assert "cost per step" in out and "us per step in-process" in out
-    assert out.rstrip().endswith("27 passed, 0 failed, 0 skipped")
+    assert out.rstrip().endswith("29 passed, 0 failed, 0 skipped")
 
 
 def test_vendor_fmu_passes_through_its_port_map(test_fmus):

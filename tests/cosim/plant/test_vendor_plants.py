@@ -9,7 +9,7 @@ import pytest
 
 from cosim import api, fmu
 from cosim.cli import main
-from cosim.plant import portmap
+from cosim.plant import fit, portmap
 from robocosim.errors import PortMapError
 from tests.cosim.conftest import VENDOR_PORTS
 
@@ -72,37 +72,39 @@ def test_vendor_fmu_without_its_port_map_is_refused_naming_the_variable(test_fmu
     assert not (tmp_path / "run").exists()
 
 
-def _vendor_map(**signal_q) -> portmap.PortMap:
+def _vendor_map(x=None, **signal_q) -> portmap.PortMap:
     data = portmap.load(VENDOR_PORTS)
     raw = {"signals": {name: {"variables": list(p.variables), "scale": p.scale.tolist(),
                               "offset": p.offset.tolist(), **({"unit": p.unit} if p.unit else {})}
                        for name, p in data.signals.items()}}
     raw["signals"]["q"].update(signal_q)
+    raw["signals"]["x"].update(x or {})
     return portmap.parse(raw, "edited.toml")
 
 
 def test_port_map_scale_must_match_the_unit_the_fmu_declares(test_fmus):
     info = fmu.read_info(test_fmus["VendorArm"])
-    portmap.check_against(_vendor_map(), info, "torque")      # the map as shipped fits
+    fit.check_against(_vendor_map(), info, "torque")      # the map as shipped fits
     with pytest.raises(PortMapError, match=r"signals.q.scale: 1.0 for 'axis\[1\].angle', but "
                                            r"VendorArm.fmu defines 'deg' as "
                                            r"0.017453292519943295 rad; expected scale"):
-        portmap.check_against(_vendor_map(scale=1.0), info, "torque")
+        fit.check_against(_vendor_map(scale=1.0), info, "torque")
 
 
 def test_port_map_unit_must_be_the_one_the_fmu_declares(test_fmus):
     info = fmu.read_info(test_fmus["VendorArm"])
     with pytest.raises(PortMapError, match=r"expects 'axis\[1\].angle' in 'rad', but "
                                            r"VendorArm.fmu declares 'deg'"):
-        portmap.check_against(_vendor_map(unit="rad"), info, "torque")
+        fit.check_against(_vendor_map(unit="rad"), info, "torque")
 
 
 def test_port_map_signal_on_a_variable_of_another_dimension_is_refused(test_fmus):
     info = fmu.read_info(test_fmus["VendorArm"])
-    edited = _vendor_map(variables=["tcp.x", "tcp.y"], unit="mm", scale=0.001)
+    edited = _vendor_map(variables=["tcp.x", "tcp.y"], unit="mm", scale=0.001,   # and x on
+                         x={"variables": ["axis[1].angle", "axis[2].angle"]})    # the angles
     with pytest.raises(PortMapError, match=r"'tcp.x' is in 'mm', which VendorArm.fmu defines "
                                            r"as \{'m': 1\}; q needs rad"):
-        portmap.check_against(edited, info, "torque")
+        fit.check_against(edited, info, "torque")
 
 
 def test_port_map_start_values_convert_si_to_the_vendor_units():
