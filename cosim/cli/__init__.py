@@ -13,7 +13,17 @@ import os
 import sys
 import traceback
 
-from robocosim.errors import RobocosimError
+from robocosim.errors import BuildError, RobocosimError
+
+#: Control characters as escapes: an error names what the user or an FMU wrote (a key, a
+#: logged line), and must stay one line whatever that holds.
+_ESCAPES = {c: repr(chr(c))[1:-1] for c in (*range(32), 127)}
+
+
+def one_line(exc: RobocosimError) -> str:
+    """The error's message on one line (a compiler's own output excepted)."""
+    text = str(exc)
+    return text if isinstance(exc, BuildError) else text.translate(_ESCAPES)
 
 #: Subcommand modules, in the order ``robocosim --help`` lists them.
 SUBCOMMANDS = ("run", "paper", "sweep", "scenarios", "scenario_show", "inspect_fmu", "check",
@@ -43,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     except RobocosimError as exc:
         if args.debug:
             traceback.print_exc()
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {one_line(exc)}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)

@@ -14,6 +14,7 @@ from pathlib import Path
 from cosim import fmu as fmu_access
 from cosim.doctor.rows import FAIL, PASS, SKIP, Options, Row, Target
 from cosim.plant import fit
+from cosim.plant.parameters import value_problem
 from cosim.plant import portmap as portmaps
 from cosim.plant.setup import check_binary
 from robocosim.errors import FmuOpenError, PortMapError
@@ -183,6 +184,9 @@ def _parameters(info, ports: portmaps.PortMap, command: str, rows: list[Row]) ->
         elif var.causality != "parameter":
             bad.append(f"{name!r} (causality {var.causality!r})")
             todo.append("remove them from [parameters] / [modes]: only parameters are set")
+        elif value_problem(var, values[name]):
+            bad.append(value_problem(var, values[name]))
+            todo.append("give each parameter a value of its type")
     if bad:
         rows.append(Row("parameters", FAIL, f"the map sets {', '.join(bad)}; expected "
                                             f"parameters of the FMU",

@@ -19,6 +19,24 @@ from cosim.plant.portmap import ParameterUnit, PortMap
 from robocosim.errors import PortMapError, ScenarioError
 
 REAL_TYPES = ("Real", "Float64", "Float32")
+INT_TYPES = ("Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64",
+             "UInt64", "Enumeration")
+
+
+def value_problem(var, value) -> str | None:
+    """Why ``value`` cannot be set to the FMU variable ``var`` (its type), or None."""
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if var.type in REAL_TYPES:
+        ok = number and math.isfinite(value)
+        want = "a finite number"
+    elif var.type in INT_TYPES:
+        ok = number and math.isfinite(value) and float(value).is_integer()
+        want = "an integer"
+    elif var.type == "Boolean":
+        ok, want = isinstance(value, bool), "true or false"
+    else:
+        return f"{var.name!r} is of type {var.type}, which robocosim does not set"
+    return None if ok else f"{var.name!r} is {var.type}: expected {want}, got {value!r}"
 
 
 def to_fmu(name: str, value, info, ports: PortMap, where: str):

@@ -117,6 +117,13 @@ def prepare(scenario: Scenario) -> PlantSetup:
             raise PortMapError(f"{ports.source}: [parameters] or [modes.{command}] sets "
                                f"{name!r}, but {info.name} has {kind}; expected a "
                                f"parameter{why}")
+    for name, value in parameters.items():
+        problem = plant_parameters.value_problem(info.variables[name], value)
+        if problem and name in own:
+            raise ScenarioError(f"{origin_of(scenario, (f'plant.parameters.{name}',))}: "
+                                f"plant.parameters.{name}: {problem}")
+        if problem:
+            raise PortMapError(f"{ports.source}: [parameters] or [modes.{command}]: {problem}")
     for name in ports.parameter_units:
         problem = plant_parameters.unit_problem(ports, info, name, ports.parameter_units[name])
         if problem:
