@@ -81,3 +81,13 @@ def test_start_parameters_are_unit_checked_like_their_signal(test_fmus, tmp_path
                                            r"VendorArm.fmu defines as \{'m': 1\}; qd needs "
                                            r"rad/s"):
         _setup(test_fmus, ports)
+
+
+@pytest.mark.parametrize("value, expected", [
+    (1.5, "'drive.mode' is Int32: expected an integer, got 1.5"),
+    ("one", "expected a finite number or a boolean, got 'one'"),
+    (True, "'drive.mode' is Int32: expected an integer, got True"),
+])
+def test_a_value_of_another_type_than_the_variable_is_refused(value, expected, test_fmus):
+    with pytest.raises(ScenarioError, match=rf"plant.parameters.drive.mode: {expected}"):
+        _setup(test_fmus, VENDOR_PORTS, **{"drive.mode": value})
