@@ -63,7 +63,9 @@ class PointToPoint:
 
     x_d = start + (goal - start) p(tau), tau = (t - t0) / duration clipped to [0, 1],
     p(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5: velocity and acceleration are zero at both ends,
-    so the reference is twice continuously differentiable.
+    so the reference is twice continuously differentiable. Powers are written as products,
+    whose rounding is the same everywhere (numpy's ``tau**3`` is not libm's ``pow``): the
+    controller FMU's C trajectory gives the same bits.
     """
 
     start: tuple[float, ...]
@@ -88,9 +90,9 @@ class PointToPoint:
         T = self.duration
         tau = np.clip((t - self.t0) / T, 0.0, 1.0)
         moving = (t > self.t0) & (t < self.t0 + T)
-        p = tau**3 * (10 - 15 * tau + 6 * tau**2)
-        dp = np.where(moving, 30 * tau**2 * (1 - tau) ** 2 / T, 0.0)
-        ddp = np.where(moving, 60 * tau * (1 - tau) * (1 - 2 * tau) / T**2, 0.0)
+        p = tau * tau * tau * (10 - 15 * tau + 6 * (tau * tau))
+        dp = np.where(moving, 30 * (tau * tau) * ((1 - tau) * (1 - tau)) / T, 0.0)
+        ddp = np.where(moving, 60 * tau * (1 - tau) * (1 - 2 * tau) / (T * T), 0.0)
         delta = np.subtract(self.goal, self.start)
         return np.hstack([self.start + np.outer(p, delta), np.outer(dp, delta),
                           np.outer(ddp, delta)])

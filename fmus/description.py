@@ -103,6 +103,15 @@ def _initial_unknowns(model: ModelTable) -> list[Variable]:
     return [v for v in model.variables if v.causality == "output" or v.name in states]
 
 
+def _dependencies(v: Variable, number: dict[str, int]) -> dict[str, str]:
+    """The ``dependencies`` attribute of an output: the knowns (inputs, continuous states) it
+    depends on directly, by index (FMI 2.0) or value reference (FMI 3.0), in increasing
+    order. None declared means no attribute: FMI reads that as depending on every known."""
+    if v.depends_on is None:
+        return {}
+    return {"dependencies": " ".join(str(i) for i in sorted(number[n] for n in v.depends_on))}
+
+
 def _fmi2(model: ModelTable, token: str) -> ET.Element:
     root = _root(model, "2.0", "guid", token)
     root.set("numberOfEventIndicators", "0")
@@ -125,7 +134,9 @@ def _fmi2(model: ModelTable, token: str) -> ET.Element:
         if unknowns:
             group = ET.SubElement(structure, name)
             for v in unknowns:
-                ET.SubElement(group, "Unknown", {"index": str(index[v.name])})
+                ET.SubElement(group, "Unknown", {
+                    "index": str(index[v.name]),
+                    **(_dependencies(v, index) if name == "Outputs" else {})})
     return root
 
 
@@ -151,5 +162,7 @@ def _fmi3(model: ModelTable, token: str) -> ET.Element:
                            ("ContinuousStateDerivative", [d for _, d in model.states]),
                            ("InitialUnknown", _initial_unknowns(model))):
         for v in unknowns:
-            ET.SubElement(structure, name, {"valueReference": str(v.value_reference)})
+            ET.SubElement(structure, name, {
+                "valueReference": str(v.value_reference),
+                **(_dependencies(v, vr) if name == "Output" else {})})
     return root

@@ -29,7 +29,9 @@ CAUSALITIES = ("input", "output", "parameter", "local")
 TYPES = ("Float64", "Int32")
 CAPABILITIES = ("CO_SIMULATION", "MODEL_EXCHANGE")
 _KEYS = {"name", "causality", "description", "unit", "start", "type", "variability", "min",
-         "max", "positive", "derivative_of"}
+         "max", "positive", "derivative_of", "c_field", "depends_on"}
+#: A C member designator: ``x``, ``gains.K[3]``, ``circle.center[0]``.
+_DESIGNATOR = re.compile(r"[A-Za-z_]\w*(\.[A-Za-z_]\w*|\[\d+\])*")
 
 
 @dataclass(frozen=True)
@@ -48,11 +50,20 @@ class Variable:
     max: float | None = None
     positive: bool = False
     derivative_of: str | None = None
+    c_field: str | None = None
+    depends_on: tuple[str, ...] | None = None
 
     @property
     def field(self) -> str:
-        """The C identifier of the variable's ModelData field: ``der(qd1)`` -> ``der_qd1``."""
+        """The C identifier made from the name (``der(qd1)`` -> ``der_qd1``): the enum entry
+        ``vr_<field>`` and, unless ``c_field`` says otherwise, the ModelData field."""
         return re.sub(r"\W+", "_", self.name).strip("_")
+
+    @property
+    def designator(self) -> str:
+        """Where the value lives in ModelData: ``c_field`` (e.g. ``gains.K[3]``) or
+        :attr:`field`."""
+        return self.c_field or self.field
 
     def check(self, value) -> None:
         """Raise ``ValueError`` unless ``value`` may be set, with the glue's own rules.
@@ -142,8 +153,21 @@ def _variable(path: Path, index: int, row: dict) -> Variable:
     has_start = row["causality"] in ("input", "parameter")
     if has_start != ("start" in row):
         _fail(path, where, "inputs and parameters need a `start`, other variables have none")
+    if "c_field" in row and not (isinstance(row["c_field"], str)
+                                 and _DESIGNATOR.fullmatch(row["c_field"])):
+        _fail(path, where, f"c_field {row['c_field']!r}: expected a C member designator, "
+                           "e.g. \"gains.K[3]\"")
+    depends_on = row.get("depends_on")
+    if depends_on is not None:
+        if row["causality"] != "output":
+            _fail(path, where, "depends_on is for outputs only")
+        if not isinstance(depends_on, list) or not all(isinstance(d, str) for d in depends_on):
+            _fail(path, where, f"depends_on: expected a list of variable names, "
+                               f"got {depends_on!r}")
+        depends_on = tuple(depends_on)
+    rest = {k: v for k, v in row.items() if k not in ("type", "variability", "depends_on")}
     return Variable(value_reference=index, type=vtype, variability=row.get("variability", default),
-                    **{k: v for k, v in row.items() if k not in ("type", "variability")})
+                    depends_on=depends_on, **rest)
 
 
 def load_model(model_dir: Path | str) -> ModelTable:
@@ -191,6 +215,22 @@ def _check_table(path: Path, model: ModelTable) -> None:
                 _fail(path, where, f"state {v.derivative_of} must be Float64")
     if "MODEL_EXCHANGE" in model.capabilities and not model.states:
         _fail(path, "variable", "a Model Exchange FMU needs at least one derivative_of")
+    _check_dependencies(path, model)
+
+
+def _check_dependencies(path: Path, model: ModelTable) -> None:
+    """An output's ``depends_on`` may name only knowns: inputs and continuous states."""
+    states = {s.name for s, _ in model.states}
+    knowns = {v.name for v in model.with_causality("input")} | states
+    designators = [v.designator for v in model.variables]
+    for v in model.variables:
+        where = f"variable {v.value_reference} ({v.name})"
+        if designators.index(v.designator) != v.value_reference - 1:
+            _fail(path, where, f"c_field {v.designator!r} is not unique")
+        for name in v.depends_on or ():
+            if name not in knowns:
+                _fail(path, where, f"depends_on {name!r}: expected an input or a continuous "
+                                   f"state of the table, one of {sorted(knowns)}")
 
 
 def _c_number(value: float | None, default: str) -> str:
@@ -202,7 +242,7 @@ def c_header(model: ModelTable, token: str) -> str:
     causality = {"input": "Input", "output": "Output", "parameter": "Parameter",
                  "local": "Local"}
     enum = [f"    vr_{v.field} = {v.value_reference}," for v in model.variables]
-    rows = [f"    X(vr_{v.field}, {v.field}, \"{v.name}\", Type{v.type}, "
+    rows = [f"    X(vr_{v.field}, {v.designator}, \"{v.name}\", Type{v.type}, "
             f"{causality[v.causality]}, {_c_number(v.start, '0.0')}, "
             f"{_c_number(v.min, '-INFINITY')}, {_c_number(v.max, 'INFINITY')}, "
             f"{'true' if v.start is not None else 'false'}, "

@@ -169,6 +169,13 @@ Status exitInitializationMode(ModelInstance *comp, const char *function) {
     if (!allowedIn(comp, function, NULL, InitializationMode)) return Error;
     comp->isDirtyValues = true;
     updateValues(comp); /* the initial state, from the final parameter values */
+#ifdef CHECK_PARAMETERS
+    char problem[512];
+    if (!checkParameters(&comp->modelData, problem, sizeof problem)) {
+        logError(comp, "%s: %s", function, problem);
+        return Error;
+    }
+#endif
     comp->state = comp->type == CoSimulation ? StepMode : EventMode;
     logEvent(comp, "%s: initialized at t = %g s", function, comp->time);
     return OK;

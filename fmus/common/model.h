@@ -110,7 +110,9 @@ void getContinuousStates(ModelInstance *comp, double x[]);     /* recalculates i
 Status setContinuousStates(ModelInstance *comp, const char *function, const double x[]);
 void getDerivatives(ModelInstance *comp, double dx[]);
 
-/* solver.c: Co-Simulation by fixed-step RK4 at SOLVER_STEP over the model's derivatives */
+/* solver.c: Co-Simulation in steps of SOLVER_STEP: fixed-step RK4 over the model's
+ * derivatives, or, when config.h defines DISCRETE_STEP, one update of its discrete states
+ * per step (a sampled controller). */
 Status doStep(ModelInstance *comp, const char *function, double currentCommunicationPoint,
               double communicationStepSize);
 
@@ -126,5 +128,19 @@ void calculateDerivatives(ModelData *m, double time);
 
 /* The outputs that are not states, from the states, inputs and parameters. */
 void calculateOutputs(ModelData *m, double time);
+
+#ifdef DISCRETE_STEP
+/* A sampled model (config.h: DISCRETE_STEP): advance its discrete states from `time` to
+ * `time + h`, from the outputs just calculated at `time` with the inputs held. Returns NULL,
+ * or why the states cannot advance (doStep then fails and logs it with the time). */
+const char *updateDiscreteStates(ModelData *m, double time, double h);
+#endif
+
+#ifdef CHECK_PARAMETERS
+/* Checks across parameters that min, max and positive cannot express (config.h:
+ * CHECK_PARAMETERS), run when initialisation ends. Returns false after writing what is wrong
+ * and what was expected into message. */
+bool checkParameters(const ModelData *m, char *message, size_t size);
+#endif
 
 #endif

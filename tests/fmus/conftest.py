@@ -23,3 +23,11 @@ def built_fmus(bundled_fmus, tmp_path_factory) -> dict[str, BuiltFmu]:
 def fmu(request, built_fmus) -> BuiltFmu:
     """Each built FMU in turn."""
     return built_fmus[request.param]
+
+
+@pytest.fixture(scope="session")
+def controller_builds(tmp_path_factory):
+    """Controller FMUs of the bundled scenarios, each built once for the session."""
+    from tests.fmus.controller_harness import ControllerBuilds
+
+    return ControllerBuilds(tmp_path_factory.mktemp("controllers"))

@@ -1,0 +1,36 @@
+"""The adaptive laws as a Co-Simulation FMU in C, for any robot with a C library.
+
+- ``c/``: the six laws, the joint references, Remark 4's projection, LU with partial
+  pivoting and the trajectories, in C, operation by operation as :mod:`controller.laws`;
+  ``model.c`` binds them to the shared FMI glue as a sampled system (``DISCRETE_STEP``).
+- ``robot_standin/``: the planar2r robot library, by hand, until the generated ones replace
+  it (:mod:`fmus.controller.robot_library`).
+- :mod:`fmus.controller.table`: the variable table from a law's parameters.
+- :mod:`fmus.controller.folder`: the model folder generated per export.
+- :func:`build_controller`: that folder compiled into ``<out_dir>/controller.fmu``.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+from fmus.controller.folder import IDENTIFIER, ControllerSpec, write_model_folder
+
+__all__ = ["ControllerSpec", "IDENTIFIER", "build_controller", "write_model_folder"]
+
+
+def build_controller(spec: ControllerSpec, out_dir: Path | str, fmi_version: str = "2.0"
+                     ) -> Path:
+    """Compile the controller of ``spec`` into ``out_dir/controller.fmu``.
+
+    Raises
+    ------
+    BuildError
+        The law or robot has no C implementation, or the compiler failed.
+    """
+    from fmus.build import build_fmu
+
+    with tempfile.TemporaryDirectory(prefix="robocosim-controller-") as tmp:
+        folder = write_model_folder(spec, Path(tmp) / IDENTIFIER)
+        return build_fmu(folder, out_dir, fmi_version)
