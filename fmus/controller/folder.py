@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 import tomli_w
 
-from controller.laws.base import LawSpec
+from controller.laws.spec import LawSpec
 from controller.robots.base import RobotModel
 from controller.trajectories import Circle, PointToPoint
-from cosim.errors import BuildError
+from robocosim.errors import BuildError
 from fmus.controller import table
 from fmus.controller.robot_library import robot_library
 
@@ -69,24 +69,22 @@ class ControllerSpec:
     source: str
     description: str = ""
 
-    @property
-    def c_law(self) -> table.LawC:
-        try:
-            return table.LAWS[self.law.name]
-        except KeyError:
+    def check(self) -> None:
+        """Raise BuildError unless the law has a C implementation."""
+        if self.law.name not in table.C_LAWS:
             raise BuildError(f"law {self.law.name!r}: no C implementation; expected one of "
-                             f"{sorted(table.LAWS)}") from None
+                             f"{list(table.C_LAWS)}")
 
 
 def variable_rows(spec: ControllerSpec) -> list[dict]:
     """The rows of the controller's variables.toml, in value-reference order."""
-    m, law = spec.model, spec.c_law
+    spec.check()
+    m, law = spec.model, spec.law
     reference_inputs = spec.trajectory is None
     rows = table.inputs(m.n, reference_inputs)
-    rows += table.outputs(m.n, m.n_ad, m.n_ak, spec.law.command, law.adapts_dynamics,
+    rows += table.outputs(m.n, m.n_ad, m.n_ak, law.command, law.adapts_dynamics,
                           reference_inputs)
     rows += table.gains(law, spec.params)
-    rows += table.projection(spec.params.projection)
     rows += table.initial(np.asarray(spec.theta0, float), m.n_ad, law.adapts_dynamics)
     if not reference_inputs:
         rows += table.trajectory(spec.trajectory)
@@ -105,10 +103,10 @@ def _variables_toml(spec: ControllerSpec, rows: list[dict]) -> str:
 
 
 def _config_h(spec: ControllerSpec) -> str:
-    law = spec.c_law
+    law = spec.law
     kind = {Circle: "CIRCLE", PointToPoint: "POINT_TO_POINT", type(None): "INPUTS"}
-    checks = (["#define LAW_CHECKS_K"] if law.K_unit else []) + (
-        ["#define LAW_CHECKS_GAMMA_D"] if law.adapts_dynamics else [])
+    checks = [f"#define LAW_CHECKS_{name.upper()}" for name in ("K", "Gamma_d")
+              if name in law.gain_names]
     n_theta = "(ROBOT_ND + ROBOT_NK)" if law.adapts_dynamics else "ROBOT_NK"
     return "\n".join([
         f"/* {GENERATED.format(source=spec.source)} */",
@@ -119,7 +117,7 @@ def _config_h(spec: ControllerSpec) -> str:
         "#define CO_SIMULATION",
         "#define DISCRETE_STEP",
         "#define CHECK_PARAMETERS", "",
-        f"#define LAW_STEP {law.step}",
+        f"#define LAW_STEP {law.name}_step",
         f"#define LAW_NTHETA {n_theta}",
         *checks,
         f"#define TRAJECTORY_{kind[type(spec.trajectory)]}", "",

@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from cosim.errors import BuildError
+from robocosim.errors import BuildError
 
 STANDIN_DIR = Path(__file__).resolve().parent / "robot_standin"
 

@@ -15,43 +15,21 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass
-
 import numpy as np
 
+from controller.laws.gains import Matrix, ProjectionTable
+from controller.laws.spec import LawSpec
 from controller.trajectories import Circle, PointToPoint
+from robocosim.errors import BuildError
+from robocosim.keys import Number
 
 #: The C spelling of an unbounded side of the projection's box (fmus/controller/c/model.c).
 NO_BOUND = sys.float_info.max
 
 
-@dataclass(frozen=True)
-class LawC:
-    """How a law of :mod:`controller.laws` is compiled into the controller FMU.
-
-    Attributes
-    ----------
-    step : str
-        Its step function in ``c/law.h``.
-    K_unit : str or None
-        Unit of its gain K (None: it has no K).
-    adapts_dynamics : bool
-        Whether theta holds ahat_d (the torque laws) or only ahat_k.
-    """
-
-    step: str
-    K_unit: str | None
-    adapts_dynamics: bool = True
-
-
-LAWS = {
-    "controller1": LawC("controller1_step", "N.m.s/rad"),
-    "controller2": LawC("controller2_step", "N.m.s/rad"),
-    "estimated_inertia": LawC("estimated_inertia_step", None),
-    "transpose_jacobian": LawC("transpose_jacobian_step", "N.s/m"),
-    "velocity_controller1": LawC("velocity_controller1_step", None, False),
-    "velocity_controller2": LawC("velocity_controller2_step", None, False),
-}
+#: The laws that have a C implementation: ``<name>_step`` in ``c/law.h``.
+C_LAWS = ("controller1", "controller2", "estimated_inertia", "transpose_jacobian",
+          "velocity_controller1", "velocity_controller2")
 
 UNITS = {
     "rad": {"rad": 1}, "rad/s": {"rad": 1, "s": -1}, "m": {"m": 1}, "m/s": {"m": 1, "s": -1},
@@ -148,26 +126,24 @@ def _matrix(name: str, value: np.ndarray, field: str, text: str, unit=None) -> l
             for i in range(rows) for j in range(rows)]
 
 
-def gains(law: LawC, params) -> list[dict]:
-    """The law's gains as parameters (row-major matrices), with their checks."""
+def gains(spec: LawSpec, params) -> list[dict]:
+    """The law's gains (``spec.gains``) as parameters: a number with its bounds and unit, a
+    matrix one entry each (row-major in C), the projection as :func:`projection`."""
     rows = []
-    if law.K_unit is not None:
-        rows += _matrix("K", params.K, "gains.K", "Feedback gain K (symmetric positive "
-                        "definite)", law.K_unit)
-    if hasattr(params, "lambda_c"):
-        rows.append(_row("lambda_c", "parameter", "gains.lambda_c", "Estimated-inertia "
-                         "feedback K = lambda_c M_hat (21)", "1/s",
-                         start=float(params.lambda_c), positive=True))
-    rows.append(_row("alpha", "parameter", "gains.alpha", "Task-space error gain alpha",
-                     "1/s", start=float(params.alpha), positive=True))
-    if hasattr(params, "beta"):
-        rows.append(_row("beta", "parameter", "gains.beta", "Weight of dx' in (13)",
-                         start=float(params.beta), min=0.0, max=1.0))
-    if law.adapts_dynamics:
-        rows += _matrix("Gamma_d", params.Gamma_d, "gains.Gamma_d", "Dynamic adaptation gain "
-                        "(symmetric positive semidefinite)")
-    rows += _matrix("Gamma_k", params.Gamma_k, "gains.Gamma_k", "Kinematic adaptation gain "
-                    "(symmetric positive semidefinite)")
+    for key in spec.gains:
+        value, field = getattr(params, key.name), f"gains.{key.name}"
+        if isinstance(key.kind, Matrix):
+            rows += _matrix(key.name, value, field, key.meaning, key.unit or None)
+        elif isinstance(key.kind, ProjectionTable):
+            rows += projection(value)
+        elif isinstance(key.kind, Number):
+            bounds = {k: v for k, v in (("min", key.kind.minimum), ("max", key.kind.maximum))
+                      if v is not None}
+            rows.append(_row(key.name, "parameter", field, key.meaning, key.unit or None,
+                             start=float(value), positive=key.kind.positive, **bounds))
+        else:
+            raise BuildError(f"gain {key.name} of {spec.name}: expected a number, a matrix "
+                             f"or the projection, got {type(key.kind).__name__}")
     return rows
 
 

@@ -14,7 +14,7 @@ from fmpy.validation import validate_fmu
 from controller import laws, robots
 from cosim import scenario as scenarios
 from cosim.api import PAPER_SCENARIOS
-from cosim.errors import BuildError
+from robocosim.errors import BuildError
 from fmus.controller import write_model_folder
 from fmus.controller.table import measurement_names
 from tests.fmus.controller_harness import Controller, spec_of

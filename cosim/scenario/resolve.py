@@ -1,0 +1,104 @@
+"""Checking a parsed scenario completely and filling in its defaults.
+
+Every value is read through the key declarations of :mod:`cosim.scenario.keys` (and, for
+[law] and [trajectory], those of :mod:`controller.laws.gains` and
+:mod:`controller.trajectories`), so that what is checked is what docs/scenario-keys.md
+says. Every error names the file, the key and what was expected (:class:`ScenarioError`).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from controller import laws, robots, trajectories
+from cosim.scenario import keys
+from cosim.scenario.model import Scenario
+from robocosim.errors import ScenarioError
+from robocosim.keys import read_all, unknown
+
+
+def _failer(source: str):
+    def fail(key: str, message: str):
+        raise ScenarioError(f"{source}: {key}: {message}")
+    return fail
+
+
+def resolve(raw: Mapping, source: str, base_dir: Path) -> Scenario:
+    """Check ``raw`` completely and fill in its defaults."""
+    fail = _failer(source)
+    top = read_all(raw, keys.TOP, fail)
+    data: dict[str, Any] = {"name": top["name"] if top["name"] is not None else "scenario",
+                            "description": top["description"], "robot": top["robot"]}
+    try:
+        model = robots.get(data["robot"])
+    except KeyError as exc:
+        fail("robot", str(exc.args[0]))
+    _timing(top, raw, data, fail)
+    data["plant"] = _plant(top["plant"], fail)
+    spec, params, data["law"] = _law(top["law"], model, fail)
+    trajectory = trajectories.from_mapping(
+        top["trajectory"], model.n, lambda key, message: fail(f"trajectory.{key}", message))
+    data["trajectory"] = dict(top["trajectory"])
+    q0, qd0, theta0, data["initial"] = _initial(top["initial"], model, spec, fail)
+    data["limits"] = read_all(top["limits"], keys.LIMITS, fail, "limits.")
+    return Scenario(source, Path(base_dir), data, model, spec, params, trajectory, theta0, q0,
+                    qd0)
+
+
+def _timing(top: dict, raw: Mapping, data: dict, fail) -> None:
+    data["duration"], data["step"], data["start_time"] = (
+        top["duration"], top["step"], top["start_time"])
+    steps = data["duration"] / data["step"]
+    if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
+        fail("duration", f"expected a whole number of steps of {data['step']} s, got "
+                         f"{data['duration']} s = {steps:.6g} steps")
+    t0, t1 = data["start_time"], data["start_time"] + data["duration"]
+    window = top["error_window"] or [t0 + 0.6 * data["duration"], t1]
+    if not (t0 <= window[0] < window[1] <= t1 + 1e-12):
+        fail("error_window", f"expected start < end within the run [{t0}, {t1}] s, "
+                             f"got {raw.get('error_window', window)}")
+    data["error_window"] = [float(window[0]), float(window[1])]
+
+
+def _plant(table: dict, fail) -> dict:
+    plant = read_all(table, keys.PLANT, fail, "plant.")
+    # interface and isolate stay out of the resolved table unless given (auto, false)
+    out = {k: plant[k] for k in ("fmu", "fmi_version", "ports")}
+    out.update({k: plant[k] for k in ("interface", "isolate") if plant[k] is not None})
+    for key, value in plant["parameters"].items():
+        if isinstance(value, bool):
+            continue
+        if not isinstance(value, (int, float)) or not math.isfinite(value):
+            fail(f"plant.parameters.{key}", f"expected a finite number or a boolean, "
+                                            f"got {value!r}")
+    out["parameters"] = dict(plant["parameters"])
+    return out
+
+
+def _law(table: dict, model, fail):
+    spec = laws.get(keys.LAW_NAME.read(table, fail, "law."))
+    gains = {k: v for k, v in table.items() if k != "name"}
+    params = spec.parameters(model, gains, lambda key, message: fail(f"law.{key}", message))
+    return spec, params, {"name": spec.name, **gains}
+
+
+def _initial(table: dict, model, spec, fail):
+    ctx = {"n": model.n, "p_d": model.n_ad, "p_k": model.n_ak}
+    unknown(table, keys.INITIAL, fail, "initial.")
+    read = {k.name: k for k in keys.INITIAL}
+    q0 = np.asarray(read["q"].read(table, fail, "initial.", ctx))
+    qd0 = np.asarray(read["qd"].read(table, fail, "initial.", ctx) or [0.0] * model.n)
+    ahat_k = np.asarray(read["ahat_k"].read(table, fail, "initial.", ctx))
+    resolved = {"q": q0.tolist(), "qd": qd0.tolist(), "ahat_k": ahat_k.tolist()}
+    if not spec.adapts_dynamics:
+        if "ahat_d" in table:
+            fail("initial.ahat_d", f"{spec.name} adapts no dynamic parameters; remove it")
+        return q0, qd0, ahat_k, resolved
+    ahat_d = np.asarray(read["ahat_d"].read(table, fail, "initial.", ctx)
+                        or [0.0] * model.n_ad)
+    resolved["ahat_d"] = ahat_d.tolist()
+    return q0, qd0, np.concatenate([ahat_d, ahat_k]), resolved
