@@ -25,12 +25,14 @@ import tempfile
 import uuid
 import zipfile
 from pathlib import Path
+from typing import Mapping
 
 from fmus.description import model_description
-from fmus.variables import c_header, load_model
+from fmus.variables import c_header, load_model, with_start_values
 from robocosim.errors import BuildError
 
 __all__ = ["MODELS", "FMI_VERSIONS", "build_fmu", "build_bundled", "ensure_bundled",
+           "bundled_model_dir",
            "find_compiler", "default_build_dir"]
 
 #: The bundled models: folders of this package, each named after its model identifier.
@@ -113,11 +115,15 @@ def source_files(model_dir: Path | str) -> list[Path]:
     return own + common + list(GENERATORS)
 
 
-def instantiation_token(model_dir: Path | str, fmi_version: str) -> str:
-    """A GUID that changes whenever a source of the FMU does: ``{xxxxxxxx-...}``."""
+def instantiation_token(model_dir: Path | str, fmi_version: str,
+                        start_values: Mapping[str, float | int] | None = None) -> str:
+    """A GUID that changes whenever a source of the FMU (or a start value given to
+    :func:`build_fmu`) does: ``{xxxxxxxx-...}``."""
     digest = hashlib.sha256(fmi_version.encode())
     for path in source_files(model_dir):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    for name, value in sorted((start_values or {}).items()):
+        digest.update(f"{name}={value!r}\0".encode())
     return "{" + str(uuid.UUID(bytes=digest.digest()[:16], version=5)) + "}"
 
 
@@ -136,7 +142,8 @@ def _compile(model_dir: Path, fmi_version: str, include_dir: Path, library: Path
                          f"{(result.stderr or result.stdout).strip()}")
 
 
-def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str) -> Path:
+def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
+              start_values: Mapping[str, float | int] | None = None) -> Path:
     """Compile the model in ``model_dir`` into ``out_dir/<identifier>.fmu``.
 
     Parameters
@@ -147,6 +154,9 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str) -> P
         Where the FMU is written (created if missing). An existing FMU is replaced
         atomically, so a concurrent reader never sees half a file.
     fmi_version : {"2.0", "3.0"}
+    start_values : mapping, optional
+        Other start values for some inputs or parameters of the table (checked as any value
+        set through FMI is), compiled in and written to the XML.
 
     Returns
     -------
@@ -160,8 +170,8 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str) -> P
     """
     _check_version(fmi_version)
     model_dir, out_dir = Path(model_dir).resolve(), Path(out_dir)
-    model = load_model(model_dir)
-    token = instantiation_token(model_dir, fmi_version)
+    model = with_start_values(load_model(model_dir), start_values or {})
+    token = instantiation_token(model_dir, fmi_version, start_values)
     folder, suffix = _platform(fmi_version)
     out_dir.mkdir(parents=True, exist_ok=True)
     target = out_dir / f"{model.identifier}.fmu"
@@ -206,6 +216,19 @@ def default_build_dir() -> Path:
         return local
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "robocosim" / "fmus"
+
+
+def bundled_model_dir(model: str = "Planar2R") -> Path:
+    """The source folder of the bundled model ``model`` (to build it with other start values).
+
+    Raises
+    ------
+    robocosim.errors.BuildError
+        No such bundled model.
+    """
+    if model not in MODELS:
+        raise BuildError(f"no bundled model {model!r}; expected one of {list(MODELS)}")
+    return PACKAGE_DIR / model
 
 
 def _is_stale(fmu: Path, model_dir: Path) -> bool:

@@ -10,11 +10,13 @@ capability flags come from ``config.h`` (``#define MODEL_IDENTIFIER Planar2R``,
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Mapping
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -23,7 +25,7 @@ else:  # pragma: no cover
 
 from robocosim.errors import BuildError
 
-__all__ = ["Variable", "ModelTable", "load_model", "c_header"]
+__all__ = ["Variable", "ModelTable", "load_model", "c_header", "with_start_values"]
 
 CAUSALITIES = ("input", "output", "parameter", "local")
 TYPES = ("Float64", "Int32")
@@ -195,6 +197,32 @@ def load_model(model_dir: Path | str) -> ModelTable:
                        table.get("units", {}), variables)
     _check_table(path, model)
     return model
+
+
+def with_start_values(model: ModelTable, values: Mapping[str, float | int]) -> ModelTable:
+    """``model`` with other start values for some of its inputs and parameters.
+
+    Raises
+    ------
+    robocosim.errors.BuildError
+        A name is not an input or parameter of the table, or a value is one the FMU would
+        refuse (:meth:`Variable.check`).
+    """
+    if not values:
+        return model
+    by_name = {v.name: v for v in model.variables}
+    for name, value in values.items():
+        var = by_name.get(name)
+        if var is None or var.causality not in ("input", "parameter"):
+            raise BuildError(f"start value for {name!r}: {model.identifier} has no input or "
+                             f"parameter of that name")
+        try:
+            var.check(value)
+        except ValueError as exc:
+            raise BuildError(f"start value for {model.identifier}: {exc}") from None
+    return dataclasses.replace(model, variables=tuple(
+        dataclasses.replace(v, start=values[v.name]) if v.name in values else v
+        for v in model.variables))
 
 
 def _check_table(path: Path, model: ModelTable) -> None:

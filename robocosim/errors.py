@@ -68,3 +68,9 @@ class ClusterError(RobocosimError, RuntimeError):
 
 class RunFolderError(RobocosimError, ValueError):
     """A run folder is missing files or holds something unreadable."""
+
+
+class SspError(RobocosimError, ValueError):
+    """An SSP system (its archive, SSD, parameter sets or the FMUs it wires) is malformed or
+    cannot be run; the message names the element (component, connector, connection or
+    parameter) and what was expected."""

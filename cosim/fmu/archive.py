@@ -62,6 +62,9 @@ class FmuInfo:
     n_event_indicators: int = 0          # event indicators declared (FMI 2.0)
     units: dict[str, UnitInfo] = field(default_factory=dict, repr=False)   # with a BaseUnit
     members: tuple[str, ...] = field(default=(), repr=False)               # archive entries
+    #: output -> the variables ModelStructure says it depends on directly; None where the
+    #: FMU declares none, which FMI reads as depending on every input
+    dependencies: dict[str, tuple[str, ...] | None] = field(default_factory=dict, repr=False)
 
     @property
     def name(self) -> str:
@@ -106,7 +109,7 @@ def _open_zip(path: Path) -> zipfile.ZipFile:
     return archive
 
 
-def _unsafe_member(info: zipfile.ZipInfo) -> str | None:
+def unsafe_member(info: zipfile.ZipInfo) -> str | None:
     """Why extracting ``info`` could write outside the target folder, or None."""
     name = info.filename.replace("\\", "/")
     pure = PurePosixPath(name)
@@ -133,7 +136,7 @@ def read_info(path: str | os.PathLike) -> FmuInfo:
     with _open_zip(path) as archive:
         names = archive.namelist()
         for member in archive.infolist():
-            why = _unsafe_member(member)
+            why = unsafe_member(member)
             if why:
                 raise FmuError(f"archive member {member.filename!r} {why}; refusing to open it",
                                fmu=path.name)
@@ -186,6 +189,8 @@ def _info_from(path: Path, md, members: tuple[str, ...] = ()) -> FmuInfo:
         n_event_indicators=int(md.numberOfEventIndicators or 0),
         units=_units(md),
         members=members,
+        dependencies={u.variable.name: None if u.dependencies is None
+                      else tuple(d.name for d in u.dependencies) for u in md.outputs},
     )
 
 
@@ -199,7 +204,7 @@ def extract(info: FmuInfo) -> Path:
     try:
         with _open_zip(info.path) as archive:
             for member in archive.infolist():
-                why = _unsafe_member(member)
+                why = unsafe_member(member)
                 if why:
                     raise FmuError(f"archive member {member.filename!r} {why}; refusing to "
                                    f"extract it", fmu=info.name)

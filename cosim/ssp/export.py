@@ -1,0 +1,160 @@
+"""``robocosim export``: a scenario as two FMUs and the SSP system that wires them.
+
+    DIR/controller.fmu   the scenario's law in C (fmus/controller), its gains, initial
+                         estimates and trajectory as parameters starting at the scenario's
+    DIR/plant.fmu        the scenario's plant: the bundled model rebuilt with the scenario's
+                         parameters and initial state as its start values, or a copy of a
+                         vendor FMU (whose own start values stay; the parameter set holds the
+                         scenario's)
+    DIR/system.ssp       SystemStructure.ssd (both components, their connectors with units,
+                         the connections of the port map, the default experiment and step),
+                         resources/controller.ssv and resources/plant.ssv (the scenario's
+                         values), and both FMUs under resources/
+
+A port map's scale and offset become the connections' linear transformations.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from cosim import fmu as fmu_access
+from cosim.fmu.archive import FmuInfo
+from cosim.plant import setup as plant_setup
+from cosim.scenario import Scenario
+from cosim.ssp.check import FMI_TYPES
+from cosim.ssp.model import Component, Connection, Connector, Parameter, System, Unit
+from cosim.ssp.write import write_ssp
+from fmus.build import build_fmu, bundled_model_dir
+from fmus.controller import ControllerSpec, build_controller
+from robocosim.errors import ScenarioError
+
+__all__ = ["Exported", "controller_spec", "export"]
+
+CONTROLLER, PLANT = "controller", "plant"
+SIGNALS_IN = ("q", "qd", "x", "xd")
+
+
+@dataclass(frozen=True)
+class Exported:
+    controller: Path
+    plant: Path
+    system: Path
+
+
+def controller_spec(scenario: Scenario, reference_inputs: bool = False) -> ControllerSpec:
+    """The controller FMU of ``scenario`` (its reference as inputs if asked)."""
+    return ControllerSpec(scenario.law, scenario.params, scenario.model, scenario.theta0,
+                          None if reference_inputs else scenario.trajectory, scenario.step,
+                          scenario.start_time, scenario.start_time + scenario.duration,
+                          f"scenario {scenario.name}", scenario.data["description"])
+
+
+def _ssp_type(var) -> str:
+    return next(k for k, types in FMI_TYPES.items() if var.type in types)
+
+
+def _connector(info: FmuInfo, name: str) -> Connector:
+    var = info.variables[name]
+    return Connector(name, var.causality, _ssp_type(var), var.unit)
+
+
+def _parameters(info: FmuInfo, values: dict) -> tuple[Parameter, ...]:
+    out = []
+    for name, value in values.items():
+        var = info.variables[name]
+        kind = _ssp_type(var)
+        typed = float(value) if kind == "Real" else bool(value) if kind == "Boolean" \
+            else int(value)
+        out.append(Parameter(name, kind, typed, unit=var.unit if kind == "Real" else None))
+    return tuple(out)
+
+
+def _plant_fmu(scenario: Scenario, setup, folder: Path, fmi_version: str) -> Path:
+    if scenario.fmu_path() is None:
+        return build_fmu(bundled_model_dir(), folder, fmi_version,
+                         start_values=setup.parameters)
+    if not setup.info.co_simulation:
+        raise ScenarioError(f"{scenario.source}: plant.fmu: {setup.info.name} has no "
+                            "Co-Simulation interface; an SSP system needs one")
+    return Path(shutil.copyfile(setup.info.path, folder / "plant.fmu"))
+
+
+def _links(scenario: Scenario, ports) -> list[Connection]:
+    n, out = scenario.model.n, []
+    for sig in SIGNALS_IN:
+        port = ports.signals[sig]
+        for i, var in enumerate(port.variables):
+            s, o = float(port.scale[i]), float(port.offset[i])
+            plain = s == 1.0 and o == 0.0
+            out.append(Connection((PLANT, var), (CONTROLLER, f"{sig}{i + 1}"),
+                                  None if plain else s, None if plain else o))
+    command = ports.input_for(scenario.law.command)
+    names = [f"tau{i}" if scenario.law.command == "torque" else f"qd{i}_cmd"
+             for i in range(1, n + 1)]
+    for i, var in enumerate(command.variables):
+        s, o = float(command.scale[i]), float(command.offset[i])
+        plain = s == 1.0 and o == 0.0
+        out.append(Connection((CONTROLLER, names[i]), (PLANT, var),
+                              None if plain else 1.0 / s, None if plain else -o / s))
+    return out
+
+
+def _units(infos: list[FmuInfo], components: list[Component]) -> dict[str, Unit]:
+    used = {c.unit for comp in components for c in comp.connectors if c.unit}
+    used |= {p.unit for comp in components for p in comp.parameters if p.unit}
+    out = {}
+    for name in sorted(used):
+        unit = next((i.units[name] for i in infos if name in i.units), None)
+        if unit is not None:
+            out[name] = Unit(name, dict(unit.exponents), unit.factor, unit.offset)
+    return out
+
+
+def system_of(scenario: Scenario, setup, controller: FmuInfo, plant: FmuInfo) -> System:
+    """The SSP system of the exported pair."""
+    links = _links(scenario, setup.ports)
+    ctrl = Component(CONTROLLER, f"resources/{CONTROLLER}.fmu", tuple(
+        _connector(controller, n) for n, v in controller.variables.items()
+        if v.causality in ("input", "output")),
+        _parameters(controller, {n: v.start for n, v in controller.variables.items()
+                                 if v.causality == "parameter"}),
+        f"resources/{CONTROLLER}.ssv")
+    plant_ports = list(dict.fromkeys(
+        [c.start[1] for c in links if c.start[0] == PLANT]
+        + [c.end[1] for c in links if c.end[0] == PLANT]))
+    plnt = Component(PLANT, f"resources/{PLANT}.fmu",
+                     tuple(_connector(plant, n) for n in plant_ports),
+                     _parameters(plant, setup.parameters), f"resources/{PLANT}.ssv")
+    return System(scenario.name, (plnt, ctrl), tuple(links),
+                  _units([controller, plant], [plnt, ctrl]), scenario.data["description"],
+                  scenario.start_time, scenario.start_time + scenario.duration, scenario.step,
+                  scenario.name, tuple(scenario.data["error_window"]))
+
+
+def export(scenario: Scenario, out: str | Path, fmi_version: str = "2.0",
+           reference_inputs: bool = False) -> Exported:
+    """Write DIR/controller.fmu, DIR/plant.fmu and DIR/system.ssp for ``scenario``.
+
+    Raises
+    ------
+    ScenarioError, PortMapError, BuildError
+        The scenario's plant cannot be exported, or an FMU cannot be built.
+    """
+    out = Path(out)
+    setup = plant_setup.prepare(scenario)
+    out.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="robocosim-export-") as tmp:
+        built_c = build_controller(controller_spec(scenario, reference_inputs), Path(tmp),
+                                   fmi_version)
+        built_p = _plant_fmu(scenario, setup, Path(tmp) / PLANT, fmi_version)
+        controller = Path(shutil.copyfile(built_c, out / f"{CONTROLLER}.fmu"))
+        plant = Path(shutil.copyfile(built_p, out / f"{PLANT}.fmu"))
+    system = system_of(scenario, setup, fmu_access.read_info(controller),
+                       fmu_access.read_info(plant))
+    ssp = write_ssp(system, {f"resources/{CONTROLLER}.fmu": controller,
+                             f"resources/{PLANT}.fmu": plant}, out / "system.ssp")
+    return Exported(controller, plant, ssp)

@@ -1,0 +1,164 @@
+"""Writing an SSP system: the SSD, one SSV parameter set per component, the zipped .ssp.
+
+The SSD lists every component with its connectors (type and unit), the connections, the
+units, and the default experiment; the fixed step goes into the Open Simulation Platform's
+annotation of the default experiment, where libcosim reads it. Each component's parameter
+values go into ``resources/<component>.ssv``, bound to it. The archive is deterministic: the
+same system and FMUs give the same bytes.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+from cosim.ssp.model import (OSP, OSP_TYPE, ROBOCOSIM, ROBOCOSIM_TYPE, SSC, SSD, SSD_NAME, SSV,
+                             Component, Connection, Parameter, System)
+
+__all__ = ["ssd_xml", "ssv_xml", "write_ssp"]
+
+#: zip entries get this time stamp, so that the archive depends on its content only
+ZIP_TIME = (1980, 1, 1, 0, 0, 0)
+PREFIXES = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "osp": OSP, "rc": ROBOCOSIM}
+
+
+def _q(prefix: str, tag: str) -> str:
+    return f"{{{PREFIXES[prefix]}}}{tag}"
+
+
+def _number(value: float) -> str:
+    return repr(float(value))
+
+
+def _value(p: Parameter) -> str:
+    if p.type == "Real":
+        return _number(p.value)
+    if p.type == "Boolean":
+        return "true" if p.value else "false"
+    return str(int(p.value)) if p.type == "Integer" else str(p.value)
+
+
+def _tostring(root: ET.Element) -> bytes:
+    for prefix, uri in PREFIXES.items():
+        ET.register_namespace(prefix, uri)
+    ET.indent(root)
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True) + b"\n"
+
+
+def ssv_xml(component: Component) -> bytes:
+    """The SSV parameter set of ``component`` (its parameters, typed, with units)."""
+    root = ET.Element(_q("ssv", "ParameterSet"), {"version": "1.0", "name": component.name})
+    parameters = ET.SubElement(root, _q("ssv", "Parameters"))
+    for p in component.parameters:
+        element = ET.SubElement(parameters, _q("ssv", "Parameter"), {"name": p.name})
+        attributes = {"value": _value(p)}
+        if p.unit and p.type == "Real":
+            attributes["unit"] = p.unit
+        ET.SubElement(element, _q("ssv", p.type), attributes)
+    return _tostring(root)
+
+
+def _component(parent: ET.Element, c: Component) -> None:
+    element = ET.SubElement(parent, _q("ssd", "Component"), {
+        "name": c.name, "type": "application/x-fmu-sharedlibrary", "source": c.source})
+    connectors = ET.SubElement(element, _q("ssd", "Connectors"))
+    for conn in c.connectors:
+        node = ET.SubElement(connectors, _q("ssd", "Connector"),
+                             {"name": conn.name, "kind": conn.kind})
+        ET.SubElement(node, _q("ssc", conn.type), {"unit": conn.unit} if conn.unit else {})
+    if c.parameter_file:
+        bindings = ET.SubElement(element, _q("ssd", "ParameterBindings"))
+        ET.SubElement(bindings, _q("ssd", "ParameterBinding"), {
+            "type": "application/x-ssp-parameter-set", "source": c.parameter_file})
+
+
+def _connection(parent: ET.Element, c: Connection) -> None:
+    element = ET.SubElement(parent, _q("ssd", "Connection"), {
+        "startElement": c.start[0], "startConnector": c.start[1],
+        "endElement": c.end[0], "endConnector": c.end[1]})
+    if c.transformed:
+        ET.SubElement(element, _q("ssc", "LinearTransformation"), {
+            "factor": _number(1.0 if c.factor is None else c.factor),
+            "offset": _number(0.0 if c.offset is None else c.offset)})
+
+
+def _experiment(root: ET.Element, system: System) -> None:
+    attributes = {"startTime": _number(system.start_time)}
+    if system.stop_time is not None:
+        attributes["stopTime"] = _number(system.stop_time)
+    experiment = ET.SubElement(root, _q("ssd", "DefaultExperiment"), attributes)
+    if system.step_size is not None:
+        annotations = ET.SubElement(experiment, _q("ssd", "Annotations"))
+        annotation = ET.SubElement(annotations, _q("ssc", "Annotation"), {"type": OSP_TYPE})
+        algorithm = ET.SubElement(annotation, _q("osp", "Algorithm"))
+        ET.SubElement(algorithm, _q("osp", "FixedStepAlgorithm"),
+                      {"baseStepSize": _number(system.step_size)})
+
+
+def ssd_xml(system: System) -> bytes:
+    """The SystemStructure.ssd of ``system``."""
+    root = ET.Element(_q("ssd", "SystemStructureDescription"),
+                      {"name": system.name, "version": "1.0",
+                       "generationTool": "robocosim cosim/ssp"})
+    node = ET.SubElement(root, _q("ssd", "System"),
+                         {"name": system.name, "description": system.description})
+    elements = ET.SubElement(node, _q("ssd", "Elements"))
+    for component in system.components:
+        _component(elements, component)
+    connections = ET.SubElement(node, _q("ssd", "Connections"))
+    for connection in system.connections:
+        _connection(connections, connection)
+    if system.units:
+        units = ET.SubElement(root, _q("ssd", "Units"))
+        for unit in system.units.values():
+            u = ET.SubElement(units, _q("ssc", "Unit"), {"name": unit.name})
+            base = {k: str(v) for k, v in unit.exponents.items()}
+            if unit.factor != 1.0:
+                base["factor"] = _number(unit.factor)
+            if unit.offset != 0.0:
+                base["offset"] = _number(unit.offset)
+            ET.SubElement(u, _q("ssc", "BaseUnit"), base)
+    _experiment(root, system)
+    if system.scenario is not None:
+        annotations = ET.SubElement(root, _q("ssd", "Annotations"))
+        annotation = ET.SubElement(annotations, _q("ssc", "Annotation"),
+                                   {"type": ROBOCOSIM_TYPE})
+        origin = {"scenario": system.scenario}
+        if system.error_window is not None:
+            origin["errorWindow"] = " ".join(_number(t) for t in system.error_window)
+        ET.SubElement(annotation, _q("rc", "Origin"), origin)
+    return _tostring(root)
+
+
+def _entry(archive: zipfile.ZipFile, name: str, data: bytes) -> None:
+    info = zipfile.ZipInfo(name, ZIP_TIME)
+    info.compress_type = zipfile.ZIP_DEFLATED
+    info.external_attr = 0o644 << 16
+    archive.writestr(info, data)
+
+
+def write_ssp(system: System, fmus: dict[str, Path], target: Path | str) -> Path:
+    """Zip the SSD, the parameter sets and the FMUs (archive path -> file) into ``target``.
+
+    The file is replaced atomically, so that a reader never sees half an archive.
+    """
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, partial = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.")
+    os.close(fd)
+    try:
+        with zipfile.ZipFile(partial, "w") as archive:
+            _entry(archive, SSD_NAME, ssd_xml(system))
+            for component in system.components:
+                if component.parameter_file:
+                    _entry(archive, component.parameter_file, ssv_xml(component))
+            for name in sorted(fmus):
+                _entry(archive, name, Path(fmus[name]).read_bytes())
+        os.replace(partial, target)
+    finally:
+        if os.path.exists(partial):
+            os.unlink(partial)
+    return target
