@@ -5,6 +5,8 @@
 >>> result = rc.run(sc, "runs/k50")
 >>> result.metrics["max_err_m"], result.status
 >>> df = result.timeseries()          # pandas DataFrame, one row per step
+>>> rc.export(sc, "out/k50")           # out/k50/controller.fmu, plant.fmu, system.ssp
+>>> rc.run_system("out/k50/system.ssp", "runs/k50-ssp")
 """
 
 from __future__ import annotations
@@ -59,3 +61,35 @@ def run_paper(out: str | Path = "runs/paper", *, progress: bool = False,
 
         write_suite_report(out, [r.folder for r in results])
     return results
+
+
+def export(scenario: Scenario, out: str | Path, *, fmi_version: str = "2.0",
+           reference_inputs: bool = False):
+    """Write ``out/controller.fmu``, ``out/plant.fmu`` and ``out/system.ssp`` for
+    ``scenario`` (:mod:`cosim.ssp.export`); with ``reference_inputs`` the controller takes
+    x_d, xd_d, xdd_d as inputs instead of computing its trajectory."""
+    from cosim.ssp.export import export as export_system
+
+    return export_system(scenario, out, fmi_version, reference_inputs)
+
+
+def run_system(ssp: str | Path, out: str | Path | None = None, *, step: float | None = None,
+               stop_time: float | None = None, report: bool = True) -> RunResult:
+    """Run the SSP system ``ssp`` with robocosim's master into the run folder ``out``
+    (default ``runs/<file name>``); with ``report``, its report.html.
+
+    The step and stop time come from the system's default experiment unless given (s).
+    """
+    from cosim import ssp as systems
+
+    bound = systems.open_system(ssp)
+    try:
+        tm = systems.timing(bound, step, stop_time)
+        result = systems.run_system(bound, out or Path("runs") / Path(ssp).stem, tm)
+    finally:
+        bound.archive.close()
+    if report:
+        from reports import write_run_report
+
+        write_run_report(result.folder)
+    return result

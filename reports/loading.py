@@ -65,11 +65,20 @@ class RunData:
     def torque(self) -> bool:
         return self.law.get("command", "torque") == "torque"
 
+    def column(self, name: str) -> str | None:
+        """The recorded column of the signal ``name`` (``dx1``, ``det_J_hat``...), or None.
+
+        A run of an SSP system names its columns after the system's connectors
+        (``controller.dx1``); its manifest's ``signals`` says which plays which part.
+        """
+        column = (self.manifest.get("signals") or {}).get(name, name)
+        return column if column in self.columns else None
+
     def indexed(self, prefix: str) -> list[str]:
-        """Recorded columns ``prefix1, prefix2, ...`` in order."""
+        """The recorded columns of the signals ``prefix1, prefix2, ...``, in order."""
         out, i = [], 1
-        while f"{prefix}{i}" in self.columns:
-            out.append(f"{prefix}{i}")
+        while (column := self.column(f"{prefix}{i}")) is not None:
+            out.append(column)
             i += 1
         return out
 

@@ -36,12 +36,12 @@ def signals(run: RunData) -> tuple[dict, list[str]]:
     sig["err"] = _norm(dx, 1e3)
     sig.update({c: _applied(c) for c in u})
     sig.update({c: (lambda p, c=c: p[c]) for c in est})
-    if "det_J_hat" in run.columns:
-        sig["det"] = lambda p: np.abs(p["det_J_hat"])
+    det = run.column("det_J_hat")
+    if det is not None:
+        sig["det"] = lambda p: np.abs(p[det])
     if s:
         sig["s"] = _norm(s)
-    return sig, [*dx, *u, *est, *s, "status", *(["det_J_hat"] if "det_J_hat" in run.columns
-                                                 else [])]
+    return sig, [*dx, *u, *est, *s, "status", *([det] if det is not None else [])]
 
 
 def read(run: RunData) -> dict[str, tuple[np.ndarray, np.ndarray]]:

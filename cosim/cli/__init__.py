@@ -15,8 +15,8 @@ import traceback
 from robocosim.errors import RobocosimError
 
 #: Subcommand modules, in the order ``robocosim --help`` lists them.
-SUBCOMMANDS = ("run", "paper", "sweep", "scenarios", "scenario_show", "inspect_fmu", "check",
-               "build_fmus", "report", "analyze", "design")
+SUBCOMMANDS = ("run", "paper", "sweep", "export", "scenarios", "scenario_show", "inspect_fmu",
+               "check", "build_fmus", "report", "analyze", "design")
 
 
 def build_parser() -> argparse.ArgumentParser:

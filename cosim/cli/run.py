@@ -1,4 +1,4 @@
-"""``robocosim run SCENARIO|FILE``: one run, one run folder."""
+"""``robocosim run SCENARIO|FILE|SYSTEM.ssp``: one run, one run folder."""
 
 from __future__ import annotations
 
@@ -6,10 +6,12 @@ import argparse
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
-    p = sub.add_parser("run", help="run one scenario and write its run folder",
-                       description="Run a bundled scenario (by name) or a scenario file.")
-    p.add_argument("scenario", help="bundled scenario name (see `robocosim scenarios`) or a "
-                                    ".toml file")
+    p = sub.add_parser("run", help="run one scenario (or SSP system) and write its run folder",
+                       description="Run a bundled scenario (by name), a scenario file, or an "
+                                   "SSP system of FMUs (a .ssp file, in the order of its "
+                                   "connections and the FMUs' declared dependencies).")
+    p.add_argument("scenario", help="bundled scenario name (see `robocosim scenarios`), a "
+                                    ".toml file or a .ssp file")
     p.add_argument("--out", metavar="DIR", help="run folder to write (default runs/NAME)")
     p.add_argument("--set", dest="sets", metavar="KEY=VALUE", action="append", default=[],
                    help="override a scenario key, e.g. --set law.K=50 --set "
@@ -21,6 +23,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--isolate", action="store_true",
                    help="run the FMU in a worker process: a crash of its binary ends the run "
                         "as failed, with the data up to it kept (plant.isolate)")
+    p.add_argument("--step", type=float, metavar="S",
+                   help="SSP systems only: communication step (s) instead of the system's")
+    p.add_argument("--stop-time", type=float, metavar="S",
+                   help="SSP systems only: stop time (s) instead of the system's")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary line")
     p.set_defaults(func=run)
     return p
@@ -31,6 +37,15 @@ def run(args) -> int:
     from cosim.cli.summary import one_line
     from cosim.scenario import parse_assignments
 
+    if args.scenario.endswith(".ssp"):
+        from cosim.cli.run_system import run_system
+
+        return run_system(args)
+    if args.step is not None or args.stop_time is not None:
+        from robocosim.errors import ScenarioError
+
+        raise ScenarioError("--step and --stop-time apply to SSP systems; for a scenario use "
+                            "--set step=... or --set duration=...")
     overrides = parse_assignments(args.sets)
     overrides.update(plant_overrides(args, overrides))
     scenario = api.load_scenario(args.scenario, overrides)

@@ -132,7 +132,8 @@ def system_of(scenario: Scenario, setup, controller: FmuInfo, plant: FmuInfo) ->
     return System(scenario.name, (plnt, ctrl), tuple(links),
                   _units([controller, plant], [plnt, ctrl]), scenario.data["description"],
                   scenario.start_time, scenario.start_time + scenario.duration, scenario.step,
-                  scenario.name, tuple(scenario.data["error_window"]))
+                  scenario.name, tuple(scenario.data["error_window"]), scenario.law.name,
+                  scenario.model.name)
 
 
 def export(scenario: Scenario, out: str | Path, fmi_version: str = "2.0",

@@ -3,8 +3,9 @@
 A :class:`System` holds components (each an FMU with its connectors and the parameter values
 bound to it), connections from an output connector to an input connector (optionally through
 a linear transformation), the units the connectors use, the default experiment (start and
-stop time, the fixed communication step) and, for systems exported by robocosim, the
-scenario they come from and its error window.
+stop time, the fixed communication step) and, for systems exported by robocosim, where they
+come from: the scenario, its law, its robot model and its error window (metadata in an SSP
+annotation; the values themselves are the FMUs' and the parameter sets').
 """
 
 from __future__ import annotations
@@ -103,6 +104,8 @@ class System:
     step_size: float | None = None
     scenario: str | None = None
     error_window: tuple[float, float] | None = None
+    law: str | None = None
+    robot: str | None = None
 
     def component(self, name: str) -> Component | None:
         return next((c for c in self.components if c.name == name), None)

@@ -211,7 +211,8 @@ def _experiment(root) -> tuple[float, float | None, float | None]:
             else None, step)
 
 
-def _origin(root) -> tuple[str | None, tuple[float, float] | None]:
+def _origin(root) -> dict:
+    """robocosim's annotation of an exported system: scenario, law, robot, error window."""
     for annotation in root.findall(f"{{{SSD}}}Annotations/{{{SSC}}}Annotation"):
         origin = annotation.find(f"{{{ROBOCOSIM}}}Origin")
         if annotation.get("type") == ROBOCOSIM_TYPE and origin is not None:
@@ -220,8 +221,10 @@ def _origin(root) -> tuple[str | None, tuple[float, float] | None]:
                 pair = tuple(float(t) for t in window.split()) if window else None
             except ValueError:
                 pair = None
-            return origin.get("scenario"), pair if pair and len(pair) == 2 else None
-    return None, None
+            return {"scenario": origin.get("scenario"), "law": origin.get("law"),
+                    "robot": origin.get("robot"),
+                    "error_window": pair if pair and len(pair) == 2 else None}
+    return {}
 
 
 def open_ssp(path: str | Path) -> SspArchive:
@@ -242,10 +245,9 @@ def open_ssp(path: str | Path) -> SspArchive:
         if node is None:
             _fail(SSD_NAME, "no ssd:System element")
         start, stop, step = _experiment(root)
-        scenario, window = _origin(root)
         system = System(node.get("name") or root.get("name") or path.stem,
                         _components(node, folder), _connections(node), _units(root),
-                        node.get("description") or "", start, stop, step, scenario, window)
+                        node.get("description") or "", start, stop, step, **_origin(root))
     except BaseException:
         shutil.rmtree(folder, ignore_errors=True)
         raise

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from controller import laws, robots
 from cosim.fmu import sha256_of
 from cosim.master import cycle
 from cosim.master.loop import INCOMPLETE
@@ -65,13 +66,36 @@ def _fmu(info) -> dict:
 
 
 def _law(bound: BoundSystem, roles: Roles | None) -> dict:
+    """The controller's law: from the annotation of an exported system, else its FMU."""
     if roles is None:
         return {}
-    info = bound.components[roles.controller].info
-    title = (info.description or roles.controller).split(" (")[0]
-    return {"name": None, "title": title, "equations": None,
-            "command": "torque" if roles.torque else "velocity",
-            "component": roles.controller}
+    out = {"name": None, "title": bound.components[roles.controller].info.description,
+           "equations": None, "command": "torque" if roles.torque else "velocity",
+           "component": roles.controller}
+    if bound.system.law in laws.LAWS:
+        spec = laws.get(bound.system.law)
+        out.update(name=spec.name, title=spec.title, equations=spec.equations)
+    return out
+
+
+def _robot(bound: BoundSystem, roles: Roles | None, plant) -> tuple[dict, dict | None]:
+    """The robot model of an exported system, and its true (a_d, a_k) when the plant FMU
+    declares every physical parameter (with the values this run gives them)."""
+    if roles is None or bound.system.robot not in robots.MODELS:
+        return {}, None
+    model = robots.get(bound.system.robot)
+    robot = {"model": model.name, "ak_names": model.ak_names, "ad_names": model.ad_names}
+    if plant is None:
+        return robot, None
+    given = bound.components[roles.columns["q1"].split(".")[0]].parameters
+    physical = {}
+    for name in model.physical_defaults:
+        var = plant.variables.get(name)
+        if var is None:
+            return robot, None
+        physical[name] = float(given.get(name, var.start))
+    a_d, a_k = model.true_parameters(physical)
+    return robot, {"a_d": a_d.tolist(), "a_k": a_k.tolist(), "physical": physical}
 
 
 def _plant(bound: BoundSystem, roles: Roles | None):
@@ -83,6 +107,7 @@ def _plant(bound: BoundSystem, roles: Roles | None):
 def manifest(bound: BoundSystem, columns, roles: Roles | None, tm, text: str) -> dict:
     plant = _plant(bound, roles)
     units = column_units(bound, columns)
+    robot, true = _robot(bound, roles, plant)
     return {
         "robocosim_run": 1,
         "created_utc": runfolder.utc_now(),
@@ -94,8 +119,8 @@ def manifest(bound: BoundSystem, columns, roles: Roles | None, tm, text: str) ->
                    "connections": [link.connection.label() for link in bound.links]},
         "fmu": _fmu(plant) if plant else {},
         "law": _law(bound, roles),
-        "robot": {},
-        "true_parameters": None,
+        "robot": robot,
+        "true_parameters": true,
         "step_order": STEP_ORDER,
         "columns": units,
         "signals": {k: v for k, v in (roles.columns if roles else {}).items() if v},
@@ -161,6 +186,9 @@ class Metrics:
             out.update(self.acc.result())
             out["final_ahat_d"] = self._final("ahat_d")
             out["final_ahat_k"] = self._final("ahat_k")
+        else:   # no robocosim controller in the system: no error to measure
+            out.update({"error_window_s": list(self.tm.error_window), "max_err_m": None,
+                        "rms_err_m": None, "final_err_m": None, "min_abs_det_Jhat": None})
         out.update({"steps": steps, "rows": rows, "step_s": self.tm.step,
                     "duration_s": self.tm.steps * self.tm.step})
         return out

@@ -126,7 +126,8 @@ def ssd_xml(system: System) -> bytes:
         annotations = ET.SubElement(root, _q("ssd", "Annotations"))
         annotation = ET.SubElement(annotations, _q("ssc", "Annotation"),
                                    {"type": ROBOCOSIM_TYPE})
-        origin = {"scenario": system.scenario}
+        origin = {"scenario": system.scenario, **{k: v for k, v in (
+            ("law", system.law), ("robot", system.robot)) if v}}
         if system.error_window is not None:
             origin["errorWindow"] = " ".join(_number(t) for t in system.error_window)
         ET.SubElement(annotation, _q("rc", "Origin"), origin)
