@@ -185,16 +185,27 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
     return target
 
 
+#: Every archive entry gets this time stamp: an FMU's bytes depend on its content only.
+ZIP_TIME = (1980, 1, 1, 0, 0, 0)
+
+
+def _entry(fmu: zipfile.ZipFile, arcname: str, data: bytes) -> None:
+    info = zipfile.ZipInfo(arcname, ZIP_TIME)
+    info.compress_type = zipfile.ZIP_DEFLATED
+    info.external_attr = 0o644 << 16
+    fmu.writestr(info, data)
+
+
 def _write_zip(target: Path, xml: bytes, files: dict[str, Path]) -> None:
     """Zip ``xml`` and the existing ``files`` (archive name -> path) into ``target`` at once."""
     fd, name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".partial")
     os.close(fd)
     try:
-        with zipfile.ZipFile(name, "w", zipfile.ZIP_DEFLATED) as fmu:
-            fmu.writestr("modelDescription.xml", xml)
+        with zipfile.ZipFile(name, "w") as fmu:
+            _entry(fmu, "modelDescription.xml", xml)
             for arcname, path in files.items():
                 if path.is_file():
-                    fmu.write(path, arcname)
+                    _entry(fmu, arcname, path.read_bytes())
         os.replace(name, target)
     finally:
         if os.path.exists(name):

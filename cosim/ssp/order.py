@@ -72,14 +72,15 @@ def _cycle(edges, remaining) -> list[tuple[str, str]]:
     while node not in path:
         path.append(node)
         node = preds[node][0]
-    return path[path.index(node):][::-1] + [node]
+    loop = path[path.index(node):][::-1]     # each feeds the next
+    return loop + [loop[0]]
 
 
 def _loop_error(cycle, needs, feeds) -> SspError:
     steps = []
     for src, dst in zip(cycle, cycle[1:]):
         via = next(n for n in needs[dst] if feeds[(dst[0], n)] == src)
-        steps.append(f"{'.'.join(src)} -> {dst[0]}.{via} (-> {dst[1]})")
+        steps.append(f"{'.'.join(src)} -> {dst[0]}.{via}, which {'.'.join(dst)} depends on")
     return SspError(f"algebraic loop of direct feedthrough: {'; '.join(steps)}; every output "
                     "in it depends directly on an input fed from the loop (an output without "
                     "declared dependencies depends on every input), so no order of the step "
@@ -129,12 +130,17 @@ def schedule(bound: BoundSystem) -> list[Action]:
     needs, edges, feeds = _graph(bound, outputs)
     actions: list[Action] = []
     done: set[tuple[str, str]] = set()
+    read: set[tuple[str, str]] = set()
     for component, output in _topological(outputs, edges, needs, feeds):
         missing = [n for n in needs[(component, output)] if (component, n) not in done]
         if missing:
-            _append(actions, "set", component, missing)
-            done.update((component, n) for n in missing)
+            # with the inputs it needs, set those whose source was read too: fewer calls
+            ready = [e[1] for e in feeds if e[0] == component and e not in done
+                     and feeds[e] in read and e[1] not in missing]
+            _append(actions, "set", component, missing + ready)
+            done.update((component, n) for n in missing + ready)
         _append(actions, "get", component, [output])
+        read.add((component, output))
     rank = {name: i for i, name in enumerate(bound.components)}
     for end in sorted((e for e in feeds if e not in done), key=lambda e: rank[e[0]]):
         _append(actions, "set", end[0], [end[1]])

@@ -21,7 +21,7 @@ MODELS_DIR = Path(__file__).resolve().parent / "models"
 VENDOR_PORTS = MODELS_DIR / "VendorArm" / "ports.toml"
 #: Test model -> the FMI version it is built for.
 MODELS = {"VendorArm": "3.0", "Planar2RME": "2.0", "ErrorAt1s": "2.0", "CrashAt05s": "2.0",
-          "StatefulArm": "2.0"}
+          "StatefulArm": "2.0", "Gain": "2.0"}
 
 
 @pytest.fixture(scope="session")
