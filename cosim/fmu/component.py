@@ -1,9 +1,12 @@
 """A Co-Simulation FMU as one component of a system: its inputs and outputs in groups, each
-set or read with one FMI call on buffers allocated once.
+set or read with one FMI call on buffers the caller may share between components.
 
 An SSP system's step sets some inputs of a component, reads some outputs, sets others (the
-order comes from the connections and the declared feedthrough); each such group is one
-``write_inputs(i)`` or ``read_outputs(i)``. Outputs may be Real or Integer (read as float).
+order comes from the connections and the declared feedthrough). Each group is one FMI call:
+:meth:`SystemComponent.set_call` and :meth:`get_calls` give the function and its arguments,
+so that the master's loop calls them without further Python in between. A Real group may
+live in a caller's float64 array (a view): the outputs of one component are then read
+straight into the inputs of the next, without a copy.
 """
 
 from __future__ import annotations
@@ -14,22 +17,15 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from cosim.fmu.archive import FmuInfo
-from cosim.fmu.instance import INT_TYPES, REAL_TYPES, WARNING
+from cosim.fmu.instance import INT_TYPES, REAL_TYPES
 from cosim.fmu.logger import MessageLog
 from cosim.fmu.slave import CoSimPlant
 from robocosim.errors import FmuOpenError
 
-__all__ = ["SystemComponent"]
+__all__ = ["SystemComponent", "FmiCall"]
 
-
-class _Group:
-    """The value references and buffer of one group of variables of one type."""
-
-    def __init__(self, vrs: list[int], vr_t, value_t):
-        self.n = len(vrs)
-        self.vr = (vr_t * self.n)(*vrs)
-        self.buffer = (value_t * self.n)()
-        self.values = np.ctypeslib.as_array(self.buffer) if self.n else np.zeros(0)
+#: (function, arguments, its FMI name): ``function(*arguments)`` returns the FMI status.
+FmiCall = tuple
 
 
 class SystemComponent(CoSimPlant):
@@ -39,10 +35,12 @@ class SystemComponent(CoSimPlant):
     ----------
     info : FmuInfo
         From :func:`cosim.fmu.read_info`.
-    input_groups : sequence of sequences of str
-        Real inputs, one FMI set call per group (``write_inputs(i)`` from ``inputs[i]``).
-    output_groups : sequence of sequences of str
-        Real or Integer outputs, read by ``read_outputs(i)`` into ``outputs[i]`` (float).
+    inputs : sequence of (names, buffer)
+        Groups of Real inputs; ``buffer`` is a contiguous float64 array of their values
+        (set before the call) or None for one of the instance's own (``input_values[i]``).
+    outputs : sequence of (names, buffer)
+        Groups of outputs, the Real ones first, then the Integer ones; the Real values are
+        read into ``buffer`` (float64, or None), the Integer ones into ``integer_values[i]``.
     parameters : mapping
         Start values set before initialisation.
     start_time : float
@@ -53,72 +51,65 @@ class SystemComponent(CoSimPlant):
         The instance name (the component's name).
     """
 
-    def __init__(self, info: FmuInfo, input_groups: Sequence[Sequence[str]],
-                 output_groups: Sequence[Sequence[str]],
+    def __init__(self, info: FmuInfo, inputs: Sequence[tuple[Sequence[str], object]],
+                 outputs: Sequence[tuple[Sequence[str], object]],
                  parameters: Mapping[str, object] | None = None, *, start_time: float = 0.0,
                  log: MessageLog | None = None, name: str = "component"):
-        self._input_names = [tuple(g) for g in input_groups]
-        self._output_names = [tuple(g) for g in output_groups]
+        self._groups_in = [(tuple(n), b) for n, b in inputs]
+        self._groups_out = [(tuple(n), b) for n, b in outputs]
         super().__init__(info, (), (), parameters, start_time=start_time, log=log,
                          instance_name=name)
 
-    def _typed_vrs(self, names, types, role) -> list[int]:
+    def _vrs_of(self, names, types, role: str) -> list[int]:
         out = []
         for name in names:
             var = self.info.variables.get(name)
             if var is None or var.type not in types:
-                raise FmuOpenError(f"has no {role} {name!r} of type {sorted(types)[0]}",
-                                   fmu=self.info.name)
+                raise FmuOpenError(f"has no {role} {name!r}", fmu=self.info.name)
             out.append(var.value_reference)
         return out
 
+    def _array(self, vrs, ctype, buffer=None):
+        """(value references, values) as ctypes arrays; the values in ``buffer`` if given."""
+        vr_t = ctypes.c_uint32 if self.fmi3 else ctypes.c_uint
+        n = len(vrs)
+        values = (ctype * n).from_buffer(buffer) if buffer is not None else (ctype * n)()
+        return (vr_t * n)(*vrs), values
+
     def _bind(self, inputs, outputs) -> None:
         super()._bind(inputs, outputs)
-        vr_t = ctypes.c_uint32 if self.fmi3 else ctypes.c_uint
         int_t = ctypes.c_int32 if self.fmi3 else ctypes.c_int
-        self._in = [_Group(self._typed_vrs(g, REAL_TYPES, "Real input"), vr_t, ctypes.c_double)
-                    for g in self._input_names]
-        self.inputs = [g.values for g in self._in]
+        self._in = [self._array(self._vrs_of(n, REAL_TYPES, "Real input"), ctypes.c_double, b)
+                    for n, b in self._groups_in]
+        self.input_values = [np.ctypeslib.as_array(v) if len(v) else np.zeros(0)
+                             for _, v in self._in]
         self._out = []
-        for names in self._output_names:
-            kinds = ["real" if self.info.variables[n].type in REAL_TYPES else "int"
-                     for n in names if n in self.info.variables]
-            reals = [n for n, k in zip(names, kinds) if k == "real"]
-            ints = [n for n, k in zip(names, kinds) if k == "int"]
-            self._out.append((_Group(self._typed_vrs(reals, REAL_TYPES, "Real output"), vr_t,
-                                     ctypes.c_double),
-                              _Group(self._typed_vrs(ints, INT_TYPES, "Integer output"), vr_t,
-                                     int_t),
-                              np.array([i for i, k in enumerate(kinds) if k == "real"]),
-                              np.array([i for i, k in enumerate(kinds) if k == "int"])))
-        # a group of Real outputs only is read straight into its buffer, without a copy
-        self.outputs = [g[0].values if not g[1].n else np.zeros(len(names))
-                        for g, names in zip(self._out, self._output_names)]
-        dll = self._fmu.dll
-        self._get_int = getattr(dll, "fmi3GetInt32" if self.fmi3 else "fmi2GetInteger")
+        for names, buffer in self._groups_out:
+            reals = [n for n in names if self.info.variables[n].type in REAL_TYPES]
+            ints = names[len(reals):]
+            self._out.append((
+                self._array(self._vrs_of(reals, REAL_TYPES, "Real output"), ctypes.c_double,
+                            buffer),
+                self._array(self._vrs_of(ints, INT_TYPES, "Integer output"), int_t)))
+        self.integer_values = [np.ctypeslib.as_array(i[1]) if len(i[1]) else np.zeros(0)
+                               for _, i in self._out]
+        self._get_int = getattr(self._fmu.dll, "fmi3GetInt32" if self.fmi3 else "fmi2GetInteger")
 
-    def _call(self, function, name: str, group: _Group) -> None:
-        if not group.n:
-            return
-        args = (self._comp, group.vr, group.n, group.buffer)
-        status = function(*args, group.n) if self.fmi3 else function(*args)
-        if status > WARNING:
-            raise self.fail(name, status, self.time)
+    def _call(self, function, name: str, arrays) -> FmiCall | None:
+        vrs, values = arrays
+        if not len(vrs):
+            return None
+        args = (self._comp, vrs, len(vrs), values) + ((len(vrs),) if self.fmi3 else ())
+        return function, args, name
 
-    def write_inputs(self, i: int) -> None:
-        """Set input group ``i`` from ``inputs[i]``."""
-        self._call(self._set, "fmi3SetFloat64" if self.fmi3 else "fmi2SetReal", self._in[i])
+    def set_call(self, i: int) -> FmiCall | None:
+        """The FMI call that sets input group ``i`` (None if it is empty)."""
+        return self._call(self._set, "fmi3SetFloat64" if self.fmi3 else "fmi2SetReal",
+                          self._in[i])
 
-    def read_outputs(self, i: int) -> np.ndarray:
-        """Read output group ``i`` into ``outputs[i]`` and return it."""
-        reals, ints, real_at, int_at = self._out[i]
-        out = self.outputs[i]
-        self._call(self._get, "fmi3GetFloat64" if self.fmi3 else "fmi2GetReal", reals)
-        if not ints.n:
-            return out
-        if reals.n:
-            out[real_at] = reals.values
-        if ints.n:
-            self._call(self._get_int, "fmi3GetInt32" if self.fmi3 else "fmi2GetInteger", ints)
-            out[int_at] = ints.values
-        return out
+    def get_calls(self, i: int) -> tuple[FmiCall | None, FmiCall | None]:
+        """The FMI calls that read output group ``i``: its Real and its Integer outputs."""
+        reals, ints = self._out[i]
+        return (self._call(self._get, "fmi3GetFloat64" if self.fmi3 else "fmi2GetReal", reals),
+                self._call(self._get_int, "fmi3GetInt32" if self.fmi3 else "fmi2GetInteger",
+                           ints))

@@ -17,8 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
+from controller._jit import compiled_for, jit
 from cosim import fmu as fmu_access
 from cosim.fmu.component import SystemComponent
+from cosim.fmu.instance import REAL_TYPES, WARNING
 from cosim.master import RunResult
 from cosim.master.recorder import Recorder
 from cosim.ssp import record
@@ -73,68 +75,112 @@ def timing(bound: BoundSystem, step: float | None = None, stop_time: float | Non
     return Timing(system.start_time, h, steps, (float(window[0]), float(window[1])))
 
 
-class _Plan:
-    """The schedule on open components: value slots, input gathers, output reads."""
+@jit
+def all_finite(values) -> bool:
+    """Whether every entry is finite (compiled: a tenth of numpy's cost on a few values)."""
+    for v in values:
+        if not np.isfinite(v):
+            return False
+    return True
 
-    def __init__(self, bound: BoundSystem, actions: list[Action],
-                 comps: dict[str, SystemComponent]):
-        self.columns: list[tuple[str, str]] = []
-        self.ops = []
-        gets = [a for a in actions if a.kind == "get"]
-        slot = {}
-        for a in gets:
-            for name in a.names:
-                slot[(a.component, name)] = len(self.columns)
-                self.columns.append((a.component, name))
+
+def _reals_first(bound: BoundSystem, action: Action) -> Action:
+    """A get with its Real outputs first (they are read straight into the value slots)."""
+    if action.kind != "get":
+        return action
+    variables = bound.components[action.component].info.variables
+    real = [n for n in action.names if variables[n].type in REAL_TYPES]
+    return Action("get", action.component, tuple(real + [n for n in action.names
+                                                         if n not in real]))
+
+
+class _Plan:
+    """The schedule laid out on value slots: one float64 per recorded output, read in place;
+    an input group whose sources are consecutive slots (and need no transformation) is set
+    straight from them."""
+
+    def __init__(self, bound: BoundSystem, actions: list[Action]):
+        self.actions = [_reals_first(bound, a) for a in actions]
+        self.columns = [(a.component, n) for a in self.actions if a.kind == "get"
+                        for n in a.names]
+        slot = {c: i for i, c in enumerate(self.columns)}
         self.values = np.full(len(self.columns), np.nan)
         links = {link.connection.end: link for link in bound.links}
-        groups = {"get": {}, "set": {}}
-        for a in actions:
-            i = groups[a.kind].setdefault(a.component, 0)
-            groups[a.kind][a.component] = i + 1
+        self.groups = {name: {"set": [], "get": []} for name in bound.components}
+        self._steps = []
+        for a in self.actions:
             if a.kind == "get":
+                variables = bound.components[a.component].info.variables
                 lo = slot[(a.component, a.names[0])]
-                self.ops.append((True, comps[a.component], i, lo, lo + len(a.names)))
+                n_real = sum(variables[n].type in REAL_TYPES for n in a.names)
+                self.groups[a.component]["get"].append(
+                    (a.names, self.values[lo:lo + n_real]))
+                self._steps.append(("get", a.component, lo + n_real, lo + len(a.names)))
+                continue
+            ls = [links[(a.component, n)] for n in a.names]
+            src = np.array([slot[x.connection.start] for x in ls])
+            plain = all(x.factor == 1.0 and x.offset == 0.0 for x in ls)
+            consecutive = bool(np.all(np.diff(src) == 1))
+            shared = plain and consecutive
+            self.groups[a.component]["set"].append(
+                (a.names, self.values[src[0]:src[0] + len(src)] if shared else None))
+            gather = None if shared else (src, None if plain else (
+                np.array([x.factor for x in ls]), np.array([x.offset for x in ls])))
+            self._steps.append(("set", a.component, gather, src))
+        self.ops: list[tuple] = []
+
+    def bind(self, comps: dict[str, SystemComponent]) -> None:
+        """Turn the steps into FMI calls on the open components."""
+        self.finite = compiled_for(all_finite, np.zeros(1))
+        count = {name: {"set": 0, "get": 0} for name in comps}
+        for kind, name, a, b in self._steps:
+            comp, i = comps[name], count[name][kind]
+            count[name][kind] += 1
+            if kind == "get":
+                real, ints = comp.get_calls(i)
+                self.ops.append((True, comp, real, ints, a, b, comp.integer_values[i]))
             else:
-                ls = [links[(a.component, n)] for n in a.names]
-                src = np.array([slot[link.connection.start] for link in ls])
-                factor, offset = np.array([x.factor for x in ls]), np.array([x.offset for x in ls])
-                plain = bool(np.all(factor == 1.0) and np.all(offset == 0.0))
-                self.ops.append((False, comps[a.component], i, src,
-                                 None if plain else (factor, offset)))
+                self.ops.append((False, comp, comp.set_call(i), comp.input_values[i], a, b))
 
     def evaluate(self) -> str | None:
-        """One step's gets and sets; the first non-finite connector read, or None."""
-        values = self.values
-        for is_get, comp, i, a, b in self.ops:
-            if is_get:
-                out = comp.read_outputs(i)
-                values[a:b] = out
-                if not math.isfinite(out.sum()):
-                    bad = a + int(np.flatnonzero(~np.isfinite(out))[0])
-                    return ".".join(self.columns[bad])
-            else:
-                buf = comp.inputs[i]
-                np.take(values, a, out=buf)
-                if b is not None:
-                    buf *= b[0]
-                    buf += b[1]
-                comp.write_inputs(i)
+        """One step's gets and sets; the source of the first non-finite value to pass on
+        (it is not passed on), or None."""
+        values, finite = self.values, self.finite
+        for op in self.ops:
+            if op[0]:
+                _, comp, real, ints, lo, hi, ivals = op
+                for call in (real, ints):
+                    if call is not None:
+                        status = call[0](*call[1])
+                        if status > WARNING:
+                            raise comp.fail(call[2], status, comp.time)
+                if ints is not None:
+                    values[lo:hi] = ivals
+                continue
+            _, comp, call, buf, gather, src = op
+            if gather is not None:
+                np.take(values, gather[0], out=buf)
+                if gather[1] is not None:
+                    buf *= gather[1][0]
+                    buf += gather[1][1]
+            if not finite(buf):
+                bad = src[int(np.flatnonzero(~np.isfinite(buf))[0])]
+                return ".".join(self.columns[bad])
+            status = call[0](*call[1])
+            if status > WARNING:
+                raise comp.fail(call[2], status, comp.time)
         return None
 
 
-def _groups(actions: list[Action], name: str, kind: str) -> list[tuple[str, ...]]:
-    return [a.names for a in actions if a.component == name and a.kind == kind]
-
-
-def _open(bound: BoundSystem, actions, t0: float, log, stack: ExitStack):
+def _open(bound: BoundSystem, plan: _Plan, t0: float, log, stack: ExitStack):
     comps = {}
     for name, b in bound.components.items():
         path = bound.archive.path_of(b.component.source.removeprefix("./"))
         info = fmu_access.read_info(path)
         comps[name] = stack.enter_context(SystemComponent(
-            info, _groups(actions, name, "set"), _groups(actions, name, "get"), b.parameters,
+            info, plan.groups[name]["set"], plan.groups[name]["get"], b.parameters,
             start_time=t0, log=log, name=name))
+    plan.bind(comps)
     return comps
 
 
@@ -180,8 +226,8 @@ def run_system(bound: BoundSystem, out: str | Path, tm: Timing) -> RunResult:
     log = fmu_access.MessageLog()
     wall0 = time.perf_counter()
     with ExitStack() as stack:
-        comps = _open(bound, actions, tm.start, log, stack)
-        plan = _Plan(bound, actions, comps)
+        plan = _Plan(bound, actions)
+        comps = _open(bound, plan, tm.start, log, stack)
         folder = record.prepare(Path(out), bound, plan.columns, roles, tm)
         recorder = Recorder(folder / "timeseries", record.column_units(bound, plan.columns),
                             BLOCK_ROWS)
