@@ -80,6 +80,7 @@ def _plant_fmu(scenario: Scenario, setup, folder: Path, fmi_version: str) -> Pat
     if not setup.info.co_simulation:
         raise ScenarioError(f"{scenario.source}: plant.fmu: {setup.info.name} has no "
                             "Co-Simulation interface; an SSP system needs one")
+    folder.mkdir(parents=True, exist_ok=True)
     return Path(shutil.copyfile(setup.info.path, folder / "plant.fmu"))
 
 

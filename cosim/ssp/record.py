@@ -161,6 +161,9 @@ class Metrics:
             self.role_index = np.array(
                 [0, 1] + [self.index.get(roles.columns.get(r) or "", nan) for r in order]
                 + [self.index["status"]])
+            # a signal fed through a transformation is seen by the controller in SI
+            self.scaled = [(2 + order.index(r), f, o) for r, (f, o) in roles.transforms.items()
+                           if r in order]
             self.acc = MetricsAccumulator(cycle.layout(n, len(theta)), n, tm.error_window,
                                           roles.torque)
 
@@ -170,7 +173,10 @@ class Metrics:
         self.last = rows[-1].copy()
         if self.acc is not None:
             padded = np.hstack([rows, np.full((len(rows), 1), np.nan)])
-            self.acc.update(padded[:, self.role_index])
+            block = padded[:, self.role_index]
+            for j, factor, offset in self.scaled:
+                block[:, j] = factor * block[:, j] + offset
+            self.acc.update(block)
 
     def _final(self, prefix: str):
         names = [self.roles.columns[r] for r in self.theta if r.startswith(prefix)]

@@ -29,6 +29,9 @@ class Roles:
     n: int
     torque: bool
     columns: dict[str, str | None]
+    #: role -> (factor, offset) of the connection that feeds it, where it has one: the
+    #: controller sees factor * column + offset (SI) where the column is in the FMU's units
+    transforms: dict[str, tuple[float, float]]
 
     def indexed(self, prefix: str) -> list[str]:
         out, i = [], 1
@@ -60,11 +63,14 @@ def find_roles(bound: BoundSystem) -> Roles | None:
         outputs = {c.name for c in b.component.connectors if c.kind == "output"}
         n = _n_joints(inputs)
         if _is_controller(inputs, outputs, n):
-            return _roles(name, n, inputs, outputs, feeds)
+            transforms = {link.connection.end[1]: (link.factor, link.offset)
+                          for link in bound.links if link.connection.end[0] == name
+                          and (link.factor, link.offset) != (1.0, 0.0)}
+            return _roles(name, n, outputs, feeds, transforms)
     return None
 
 
-def _roles(name: str, n: int, inputs, outputs, feeds) -> Roles:
+def _roles(name: str, n: int, outputs, feeds, transforms) -> Roles:
     torque = f"tau{n}" in outputs
     idx = range(1, n + 1)
 
@@ -87,4 +93,4 @@ def _roles(name: str, n: int, inputs, outputs, feeds) -> Roles:
     for sig in ("dx", "dxd", "s"):
         cols.update({f"{sig}{i}": own(f"{sig}{i}") for i in idx})
     cols.update({"det_J_hat": own("det_J_hat"), "projected": own("projected")})
-    return Roles(name, n, torque, cols)
+    return Roles(name, n, torque, cols, {k: v for k, v in transforms.items() if k in cols})

@@ -10,17 +10,10 @@ import numpy as np
 from fmpy import extract, read_model_description
 
 from cosim import scenario as scenarios
-from fmus.controller import ControllerSpec, build_controller
+from cosim.ssp.export import controller_spec as spec_of
+from fmus.controller import build_controller
 from fmus.controller.table import command_names, measurement_names, reference_names
 from tests.fmus.harness import BuiltFmu, Plant
-
-
-def spec_of(sc, reference_inputs: bool = False) -> ControllerSpec:
-    """The controller FMU of a loaded scenario."""
-    return ControllerSpec(sc.law, sc.params, sc.model, sc.theta0,
-                          None if reference_inputs else sc.trajectory, sc.step, sc.start_time,
-                          sc.start_time + sc.duration, f"scenario {sc.name}",
-                          sc.data["description"])
 
 
 class ControllerBuilds:

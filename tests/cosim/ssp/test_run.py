@@ -130,3 +130,25 @@ def test_a_non_finite_command_ends_the_run_as_diverged_before_it_is_applied(
     assert result.status == "diverged" and result.metrics["diverged_at_s"] == 0.0
     assert result.metrics["message"] == "a non-finite value on controller.tau1"
     assert result.metrics["steps"] == 0 and (tmp_path / "run" / "report.html").is_file()
+
+
+def test_a_vendor_plant_in_degrees_and_millimetres_is_wired_through_its_port_map(
+        test_fmus, tmp_path):
+    from tests.cosim.conftest import VENDOR_PORTS
+
+    sc = api.load_scenario("controller1", {"plant.fmu": str(test_fmus["VendorArm"]),
+                                           "plant.ports": str(VENDOR_PORTS), "duration": 2.0,
+                                           "error_window": [1.0, 2.0]})
+    e = api.export(sc, tmp_path / "export")
+    with open_ssp(e.system) as archive:
+        links = {c.label(): c for c in archive.system.connections}
+    q2 = links["plant.axis[2].angle -> controller.q2"]
+    assert (q2.factor, q2.offset) == (0.017453292519943295, 1.5707963267948966)
+    tau = links["controller.tau1 -> plant.axis[1].torque"]
+    assert tau.factor == pytest.approx(1000.0) and tau.offset == 0.0
+    ssp = api.run_system(e.system, tmp_path / "ssp", report=False)
+    own = api.run(sc, tmp_path / "own", report=False)
+    a, b = ssp.timeseries(), own.timeseries()
+    assert ssp.status == own.status == "ok" and len(a) == len(b) == 401
+    assert np.max(np.abs(a["controller.dx1"] - b["dx1"])) < 1e-12     # m; 1e-9 mm asked
+    assert ssp.metrics["max_err_m"] == pytest.approx(own.metrics["max_err_m"], abs=1e-12)
