@@ -136,3 +136,10 @@ def test_cli_prints_one_error_line_and_exits_2(exported, tmp_path, capsys):
     assert main(["run", str(ssp), "--out", str(tmp_path / "run")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: component 'plant': its FMU") and err.count("\n") == 1
+
+
+def test_options_of_the_other_kind_of_run_are_refused(capsys):
+    assert main(["run", "controller1", "--step", "0.01"]) == 2
+    assert capsys.readouterr().err == ("error: --step and --stop-time apply to SSP systems; "
+                                       "for a scenario use --set step=... or --set "
+                                       "duration=...\n")
