@@ -17,6 +17,7 @@ from pathlib import Path, PurePosixPath
 from fmpy import platform, platform_tuple, read_model_description
 
 from cosim.fmu import scratch, xmlsafe, zipsafe
+from cosim.fmu.zipsafe import unsafe_member  # noqa: F401 - the archive checks, for SSP files
 from robocosim.errors import FmuOpenError as FmuError
 
 
@@ -72,6 +73,9 @@ class FmuInfo:
     n_event_indicators: int = 0          # event indicators declared (FMI 2.0)
     units: dict[str, UnitInfo] = field(default_factory=dict, repr=False)   # with a BaseUnit
     members: tuple[str, ...] = field(default=(), repr=False)               # archive entries
+    #: output -> the variables ModelStructure says it depends on directly; None where the
+    #: FMU declares none, which FMI reads as depending on every input
+    dependencies: dict[str, tuple[str, ...] | None] = field(default_factory=dict, repr=False)
     scheduled_execution: str | None = None   # FMI 3.0 Scheduled Execution (not supported)
 
     @property
@@ -187,6 +191,8 @@ def _info_from(path: Path, md, members: tuple[str, ...] = ()) -> FmuInfo:
         n_event_indicators=int(md.numberOfEventIndicators or 0),
         units=_units(md),
         members=members,
+        dependencies={u.variable.name: None if u.dependencies is None
+                      else tuple(d.name for d in u.dependencies) for u in md.outputs},
         scheduled_execution=scheduled.modelIdentifier if scheduled else None,
     )
 

@@ -24,7 +24,7 @@ VENDOR_PORTS = MODELS_DIR / "VendorArm" / "ports.toml"
 #: Test model -> the FMI version it is built for.
 MODELS = {"VendorArm": "3.0", "Planar2RME": "2.0", "ErrorAt1s": "2.0", "CrashAt05s": "2.0",
           "StatefulArm": "2.0", "SleepAt05s": "2.0", "SpinAt05s": "2.0",
-          "StallThenCrash": "2.0"}
+          "StallThenCrash": "2.0", "Gain": "2.0"}
 
 
 @pytest.fixture(scope="session")
