@@ -2,7 +2,8 @@
 :class:`~cosim.ssp.model.System`.
 
 The archive is untrusted: members with absolute paths, ``..`` or symbolic links are refused
-before anything is extracted, it is extracted into a private temporary folder, and the XML is
+before anything is extracted, so are the declared sizes an FMU's archive may not have (zip
+bombs: :mod:`cosim.fmu.zipsafe`), it is extracted into a private temporary folder, and the XML is
 parsed with defusedxml (no entity expansion, no external references). Every malformed element
 is an :class:`~robocosim.errors.SspError` naming it.
 """
@@ -17,11 +18,12 @@ from pathlib import Path, PurePosixPath
 from defusedxml import ElementTree as SafeET
 from defusedxml.common import DefusedXmlException
 
+from cosim.fmu import zipsafe
 from cosim.fmu.archive import unsafe_member
 from cosim.ssp.model import (KINDS, OSP, OSP_TYPE, ROBOCOSIM, ROBOCOSIM_TYPE, SSC, SSD,
                              SSD_NAME, SSV, TYPES, Component, Connection, Connector, Parameter,
                              System, Unit)
-from robocosim.errors import SspError
+from robocosim.errors import FmuOpenError, SspError
 
 __all__ = ["SspArchive", "open_ssp"]
 
@@ -66,6 +68,10 @@ def _extract(path: Path) -> tuple[Path, tuple[str, ...]]:
             why = unsafe_member(member)
             if why:
                 _fail(str(path), f"archive member {member.filename!r} {why}; refusing it")
+        try:                        # the bounds of an FMU's archive: no zip bomb
+            zipsafe.check_members(archive, path.name)
+        except FmuOpenError as exc:
+            raise SspError(str(exc)) from None
         folder = Path(tempfile.mkdtemp(prefix="robocosim-ssp-"))
         try:
             archive.extractall(folder)
