@@ -23,8 +23,9 @@ SI_DIMENSIONS = {"tau": {"kg": 1, "m": 2, "s": -2}, "qd_cmd": {"s": -1}, "q": {}
 ROLES = {"input": (("input",), ("continuous", "discrete")),
          "output": (("output", "local"), ("continuous", "discrete")),
          "start": (("parameter",), ("fixed", "tunable"))}
-HINT = ("write a port map for this FMU (the bundled plant's, cosim/plant/portmaps/planar2r.toml, is "
-        "the documented example) and pass it with --ports or plant.ports")
+HINT = ("write a port map for this FMU (the bundled plant's, "
+        "cosim/plant/portmaps/planar2r.toml, is the documented example) and pass it with "
+        "--ports or plant.ports")
 #: The truth about setting a structural parameter here.
 #: What helps with an array (robocosim does not map arrays).
 ARRAYS = ("robocosim maps scalar variables only: an FMU whose signals are arrays needs a "
@@ -124,8 +125,8 @@ def unit_problems(portmap: PortMap, info, signal: str, group: str | None = None)
                             f"{SI_UNITS[signal]}")
         elif not np.isclose(port.scale[i], unit.factor, rtol=1e-9, atol=0.0):
             problems.append(f"{where}.scale: {float(port.scale[i])!r} for {name!r}, but "
-                            f"{info.name} defines {unit.name!r} as {unit.factor!r} {SI_UNITS[signal]}; "
-                            f"expected scale = {unit.factor!r}")
+                            f"{info.name} defines {unit.name!r} as {unit.factor!r} "
+                            f"{SI_UNITS[signal]}; expected scale = {unit.factor!r}")
     return problems
 
 

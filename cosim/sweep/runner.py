@@ -213,8 +213,8 @@ def _lost(exc: Exception) -> str:
     text = f"the Dask task failed: {name}: {exc}"
     if name == "KilledWorker":
         text += ("; the worker process died while running this member (a crash of the FMU's "
-                 "binary kills it: plant.isolate = true, or the default auto for an FMU robocosim did "
-                 "not build, runs the FMU in a process of its own)")
+                 "binary kills it: plant.isolate = true, or the default auto for an FMU "
+                 "robocosim did not build, runs the FMU in a process of its own)")
     return text
 
 
