@@ -13,6 +13,7 @@ size from a *context* mapping passed to :meth:`Key.read` (``{"n": 2, "p_k": 3}``
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable, Mapping, NoReturn
 
@@ -136,6 +137,28 @@ class Text(Kind):
 
 
 @dataclass(frozen=True)
+class PlainName(Kind):
+    """A name that is safe as one component of a path (it names a folder): 1 to
+    :attr:`longest` letters, digits, '_', '-' or '.', starting with a letter or a digit, so
+    that it can be neither '..', nor hidden, nor absolute, nor hold a folder separator."""
+
+    longest: int = 100
+
+    def describe(self, ctx=None) -> str:
+        return (f"a plain name (1 to {self.longest} letters, digits, '_', '-' or '.', "
+                f"starting with a letter or a digit)")
+
+    def parse(self, value, ctx):
+        if not (isinstance(value, str) and len(value) <= self.longest
+                and _PLAIN.fullmatch(value)):
+            raise self.expected(value)
+        return value
+
+
+_PLAIN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*", re.ASCII)
+
+
+@dataclass(frozen=True)
 class Strings(Kind):
     """A non-empty list of strings, none repeated."""
 
@@ -162,6 +185,28 @@ class Flag(Kind):
         if not isinstance(value, bool):
             raise self.expected(value)
         return value
+
+
+@dataclass(frozen=True)
+class OneOf(Kind):
+    """One of a few literal values of any TOML type (e.g. true, false or "auto")."""
+
+    values: tuple = ()
+
+    def describe(self, ctx=None) -> str:
+        shown = [_literal(v) for v in self.values]
+        return ", ".join(shown[:-1]) + f" or {shown[-1]}" if len(shown) > 1 else shown[0]
+
+    def parse(self, value, ctx):
+        if not any(type(value) is type(v) and value == v for v in self.values):
+            raise self.expected(value)
+        return value
+
+
+def _literal(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return f'"{value}"' if isinstance(value, str) else repr(value)
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,11 @@ from pathlib import Path
 import numpy as np
 
 from cosim import fmu as fmu_access
+from cosim.plant import fit
+from cosim.plant import parameters as plant_parameters
 from cosim.plant import portmap as portmaps
 from cosim.scenario import Scenario
+from cosim.scenario.resolve import origin_of
 from robocosim.errors import FmuOpenError, PortMapError, ScenarioError
 
 
@@ -25,6 +28,8 @@ class PlantSetup:
     true_parameters: dict | None   # {"a_d": [...], "a_k": [...]} when the FMU tells them
     interface: str = "CoSimulation"   # the one used: CoSimulation or ModelExchange
     isolate: bool = False             # the FMU runs in a worker process
+    isolate_reason: str = ""          # why (plant.isolate, or what "auto" found)
+    step_timeout: float = 60.0        # longest wait for one call of an isolated FMU (s)
 
 
 def fmu_file(scenario: Scenario) -> Path:
@@ -91,28 +96,61 @@ def prepare(scenario: Scenario) -> PlantSetup:
     check_binary(info, interface)
     ports = portmaps.load(scenario.ports_path())
     command = scenario.law.command
-    portmaps.check_against(ports, info, command)
+    fit.check_against(ports, info, command, interface)
     n = len(ports.signals["q"].variables)
     if n != scenario.model.n:
         raise PortMapError(f"{ports.source}: maps {n} joints; the robot model "
                            f"{scenario.model.name} has {scenario.model.n}")
-    parameters = {**ports.parameters_for(command), **scenario.plant["parameters"],
+    own = scenario.plant["parameters"]
+    parameters = {**ports.parameters_for(command), **own,
                   **ports.start_parameters(scenario.q0, scenario.qd0)}
     for name in parameters:
         var = info.variables.get(name)
         if var is None or var.causality != "parameter":
             kind = "no such variable" if var is None else f"causality {var.causality!r}"
-            if name in scenario.plant["parameters"]:
-                raise ScenarioError(f"{scenario.source}: plant.parameters.{name}: {info.name} "
-                                    f"has {kind}; expected a parameter")
+            why = (f" ({fit.STRUCTURAL})" if var is not None and
+                   var.causality == "structuralParameter" else "")
+            if name in own:
+                raise ScenarioError(f"{origin_of(scenario, (f'plant.parameters.{name}',))}: "
+                                    f"plant.parameters.{name}: {info.name} has {kind}; "
+                                    f"expected a parameter{why}")
             raise PortMapError(f"{ports.source}: [parameters] or [modes.{command}] sets "
-                               f"{name!r}, but {info.name} has {kind}; expected a parameter")
+                               f"{name!r}, but {info.name} has {kind}; expected a "
+                               f"parameter{why}")
+    for name, value in parameters.items():
+        problem = plant_parameters.value_problem(info.variables[name], value)
+        if problem and name in own:
+            raise ScenarioError(f"{origin_of(scenario, (f'plant.parameters.{name}',))}: "
+                                f"plant.parameters.{name}: {problem}")
+        if problem:
+            raise PortMapError(f"{ports.source}: [parameters] or [modes.{command}]: {problem}")
+    for name in ports.parameter_units:
+        problem = plant_parameters.unit_problem(ports, info, name, ports.parameter_units[name])
+        if problem:
+            raise PortMapError(problem)
+    for name, value in own.items():
+        where = origin_of(scenario, (f"plant.parameters.{name}",))
+        parameters[name] = plant_parameters.to_fmu(name, value, info, ports, where)
     if interface == "CoSimulation":
         check_solver_step(scenario, info, parameters)
+    isolate, why = isolation(scenario.plant["isolate"], info)
     return PlantSetup(info, ports, ports.input_for(command).variables,
                       tuple(ports.output_variables()), parameters,
-                      true_parameters(scenario, info, parameters), interface,
-                      bool(scenario.plant.get("isolate", False)))
+                      true_parameters(scenario, info, parameters), interface, isolate, why,
+                      scenario.plant["step_timeout_s"])
+
+
+def isolation(choice, info) -> tuple[bool, str]:
+    """Whether the FMU runs in a worker process, and why: ``plant.isolate`` when it is true
+    or false; for "auto", in this process only when robocosim built this very archive (its
+    SHA-256 is in the build record, :mod:`fmus.registry`), whatever its XML claims."""
+    if isinstance(choice, bool):
+        return choice, f"plant.isolate = {'true' if choice else 'false'}"
+    from fmus.registry import built_here
+
+    if built_here(info.sha256):
+        return False, "auto: built by robocosim (its SHA-256 is in the build record)"
+    return True, "auto: not built by robocosim (its SHA-256 is not in the build record)"
 
 
 def check_initial_state(scenario: Scenario, setup: PlantSetup, y_si: np.ndarray) -> None:

@@ -6,12 +6,15 @@ docs/scenario-keys.md is generated from them (with the laws' gains of
 from __future__ import annotations
 
 from controller import laws
-from robocosim.keys import Flag, Key, Number, Numbers, Table, Text
+from robocosim.keys import Key, Number, Numbers, OneOf, PlainName, Table, Text
+
+#: The scenario's name: one component of a path, since it names the default run folder.
+NAME = Key("name", PlainName(), "the scenario's name; names the default run folder runs/NAME "
+           "(write elsewhere with --out)", default=None, default_text="the file name")
 
 #: Top-level keys (the tables [plant], [law], [trajectory], [initial], [limits] included).
 TOP: tuple[Key, ...] = (
-    Key("name", Text(), "the scenario's name; names the default run folder runs/NAME",
-        default=None, default_text="the file name"),
+    NAME,
     Key("description", Text(), "one line for the report", default=""),
     Key("robot", Text(), "the robot model the law is written for", default="planar2r"),
     Key("duration", Number(positive=True), "length of the run; a whole number of steps", "s"),
@@ -26,6 +29,9 @@ TOP: tuple[Key, ...] = (
     Key("trajectory", Table("trajectory keys"), "the desired task-space trajectory"),
     Key("initial", Table("initial-state keys"), "the initial state and estimates"),
     Key("limits", Table("limit keys"), "divergence thresholds", default={}),
+    Key("max_data_bytes", Number(positive=True), "refuse to start a run whose time series "
+        "would take more than this (estimated as rows x columns x 8 bytes, an upper bound); "
+        "a run larger than its disk's free space is refused too", "B", default=2.0e9),
 )
 
 PLANT_INTERFACES = ("auto", "CoSimulation", "ModelExchange")
@@ -39,11 +45,17 @@ PLANT: tuple[Key, ...] = (
         "file)", default="bundled"),
     Key("interface", Text(PLANT_INTERFACES), "the FMU interface to use; auto takes "
         "Co-Simulation when the FMU has it", default=None, default_text='"auto"'),
-    Key("isolate", Flag(), "run the FMU in a worker process, so that a crash of its binary "
-        "ends the run as failed instead of ending robocosim", default=None,
-        default_text="false"),
+    Key("isolate", OneOf((True, False, "auto")), "run the FMU in a worker process, so that "
+        "a crash of its binary ends the run as failed instead of ending robocosim; auto: in "
+        "this process only an FMU robocosim built itself (its SHA-256 in the build record), "
+        "every other one in a worker", default="auto"),
+    Key("step_timeout_s", Number(positive=True, maximum=86400.0), "longest wait for one call "
+        "of an isolated FMU (a step, a read, its instantiation); beyond it the worker is "
+        "stopped and the run ends as failed", "s", default=60.0),
     Key("parameters", Table("FMU parameter values (numbers or booleans)"), "FMU parameter "
-        "overrides by variable name, e.g. tool_mass = 1.5", default={}),
+        "values by variable name, in SI units, e.g. tool_mass = 1.5 (kg); one the FMU declares "
+        "in other units is converted as the port map's [parameter_units] says, and refused "
+        "without it", "SI", default={}),
 )
 
 #: Keys of [initial]; sizes from the robot model (n joints, p_d and p_k parameters).
@@ -59,7 +71,9 @@ INITIAL: tuple[Key, ...] = (
 #: Keys of [limits]: beyond any of them the run ends as diverged.
 LIMITS: tuple[Key, ...] = (
     Key("max_task_error_m", Number(positive=True), "|x - x_d| beyond which the run has "
-        "diverged", "m", default=10.0),
+        "diverged; by default relative to the task", "m", default=None,
+        default_text="5 x the largest of |x(t_0) - x_d(t_0)|, the trajectory's extent and "
+                     "0.1 m"),
     Key("max_joint_speed_rad_s", Number(positive=True), "|qd_i| beyond which the run has "
         "diverged", "rad/s", default=1000.0),
     Key("max_abs_command", Number(positive=True), "|u_i| beyond which the run has diverged "

@@ -8,6 +8,7 @@ says. Every error names the file, the key and what was expected (:class:`Scenari
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 from typing import Any, Mapping
@@ -21,17 +22,63 @@ from robocosim.errors import ScenarioError
 from robocosim.keys import read_all, unknown
 
 
-def _failer(source: str):
+def _failer(source: str, overrides: Mapping[str, Any] | None = None, label: str = "--set"):
+    """``fail(key, message)``: raise naming the override that set ``key``, else the file."""
+    overrides = overrides or {}
+
     def fail(key: str, message: str):
-        raise ScenarioError(f"{source}: {key}: {message}")
+        origin = override_of(key, overrides)
+        where = source if origin is None else f"{label} {origin}={show(overrides[origin])}"
+        raise ScenarioError(f"{where}: {key}: {message}")
     return fail
 
 
-def resolve(raw: Mapping, source: str, base_dir: Path) -> Scenario:
-    """Check ``raw`` completely and fill in its defaults."""
-    fail = _failer(source)
+def override_of(key: str, overrides: Mapping[str, Any]) -> str | None:
+    """The override that set ``key`` (itself, a table holding it, or a key inside it)."""
+    for name in overrides:
+        if key == name or key.startswith(name + ".") or name.startswith(key + "."):
+            return name
+    return None
+
+
+def origin_of(scenario: Scenario, keys: tuple[str, ...]) -> str:
+    """Where the first of ``keys`` that an override set came from ("--set duration=1e12"),
+    else the scenario's file: the place to name in an error about them."""
+    for key in keys:
+        name = override_of(key, scenario.overrides)
+        if name is not None:
+            return f"{scenario.label} {name}={show(scenario.overrides[name])}"
+    return scenario.source
+
+
+def show(value: Any) -> str:
+    """A value as it is written on the command line (TOML, strings bare)."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, list):
+        return "[" + ", ".join(json.dumps(v) if isinstance(v, str) else show(v)
+                               for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{json.dumps(k)} = " + (json.dumps(v) if isinstance(v, str)
+                                                         else show(v))
+                               for k, v in value.items()) + "}"
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    return repr(value)
+
+
+def resolve(raw: Mapping, source: str, base_dir: Path, *, default_name: str | None = None,
+            overrides: Mapping[str, Any] | None = None, label: str = "--set") -> Scenario:
+    """Check ``raw`` completely and fill in its defaults.
+
+    ``default_name`` (the file's stem) names a scenario without ``name``; ``overrides`` are
+    the dotted keys that were set on top of the file, named in errors about them.
+    """
+    fail = _failer(source, overrides, label)
     top = read_all(raw, keys.TOP, fail)
-    data: dict[str, Any] = {"name": top["name"] if top["name"] is not None else "scenario",
+    data: dict[str, Any] = {"name": _name(top["name"], default_name, fail),
                             "description": top["description"], "robot": top["robot"]}
     try:
         model = robots.get(data["robot"])
@@ -44,9 +91,23 @@ def resolve(raw: Mapping, source: str, base_dir: Path) -> Scenario:
         top["trajectory"], model.n, lambda key, message: fail(f"trajectory.{key}", message))
     data["trajectory"] = dict(top["trajectory"])
     q0, qd0, theta0, data["initial"] = _initial(top["initial"], model, spec, fail)
-    data["limits"] = read_all(top["limits"], keys.LIMITS, fail, "limits.")
+    # a limit computed by the master (the task-relative default) stays out of the table
+    data["limits"] = {k: v for k, v in read_all(top["limits"], keys.LIMITS, fail,
+                                                "limits.").items() if v is not None}
+    data["max_data_bytes"] = top["max_data_bytes"]
     return Scenario(source, Path(base_dir), data, model, spec, params, trajectory, theta0, q0,
-                    qd0)
+                    qd0, dict(overrides or {}), label)
+
+
+def _name(name: str | None, default: str | None, fail) -> str:
+    if name is not None:
+        return name
+    if default is None:
+        return "scenario"
+    try:
+        return keys.NAME.kind.parse(default, {})
+    except ValueError as exc:
+        fail("name", f"{exc} (the file name); set name = ... in the file")
 
 
 def _timing(top: dict, raw: Mapping, data: dict, fail) -> None:
@@ -66,9 +127,10 @@ def _timing(top: dict, raw: Mapping, data: dict, fail) -> None:
 
 def _plant(table: dict, fail) -> dict:
     plant = read_all(table, keys.PLANT, fail, "plant.")
-    # interface and isolate stay out of the resolved table unless given (auto, false)
-    out = {k: plant[k] for k in ("fmu", "fmi_version", "ports")}
-    out.update({k: plant[k] for k in ("interface", "isolate") if plant[k] is not None})
+    # the interface stays out of the resolved table unless given (auto)
+    out = {k: plant[k] for k in ("fmu", "fmi_version", "ports", "isolate", "step_timeout_s")}
+    if plant["interface"] is not None:
+        out["interface"] = plant["interface"]
     for key, value in plant["parameters"].items():
         if isinstance(value, bool):
             continue

@@ -1,10 +1,11 @@
 """Fixtures of the vendor-FMU tests: test FMUs built from tests/cosim/models once per session,
-and crafted broken archives.
+crafted broken archives, and the hostile corpus of tests/cosim/fmu/hostile.py.
 
-Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s, StatefulArm) are
-the bundled plant with another config.h or model.c; they get fmus/Planar2R/variables.toml
-copied beside them here, in a temporary folder. Their C sources reach the plant's own files through the
-build's ``-I fmus/common`` (``#include "../Planar2R/model.c"``).
+Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s, StatefulArm,
+SleepAt05s, SpinAt05s, StallThenCrash) are the bundled plant with another config.h or
+model.c; they get fmus/Planar2R/variables.toml copied beside them here, in a temporary
+folder. Their C sources reach the plant's own files through the build's ``-I fmus/common``
+(``#include "../Planar2R/model.c"``).
 """
 
 from __future__ import annotations
@@ -16,12 +17,14 @@ from pathlib import Path
 import pytest
 
 from fmus.build import PACKAGE_DIR, build_fmu
+from tests.cosim.fmu import hostile
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"
 VENDOR_PORTS = MODELS_DIR / "VendorArm" / "ports.toml"
 #: Test model -> the FMI version it is built for.
 MODELS = {"VendorArm": "3.0", "Planar2RME": "2.0", "ErrorAt1s": "2.0", "CrashAt05s": "2.0",
-          "StatefulArm": "2.0", "Gain": "2.0"}
+          "StatefulArm": "2.0", "SleepAt05s": "2.0", "SpinAt05s": "2.0",
+          "StallThenCrash": "2.0", "Gain": "2.0"}
 
 
 @pytest.fixture(scope="session")
@@ -67,3 +70,10 @@ def broken_fmus(bundled_fmus, tmp_path_factory) -> dict[str, Path]:
                        {"modelDescription.xml": xml.replace('name="xd2"',
                                                             'name="xd2_measured"').encode()})
     return {"truncated": truncated, "traversal": traversal, "missing_variable": missing}
+
+
+@pytest.fixture(scope="session")
+def hostile_fmus(bundled_fmus, tmp_path_factory) -> dict[str, Path]:
+    """The hostile corpus (:func:`tests.cosim.fmu.hostile.corpus`) made from the bundled
+    FMI 2.0 plant."""
+    return hostile.corpus(Path(bundled_fmus["2.0"]), tmp_path_factory.mktemp("hostile-fmus"))
