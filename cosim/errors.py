@@ -66,5 +66,10 @@ class ClusterError(RobocosimError, RuntimeError):
     """The Dask cluster could not be started or reached."""
 
 
+class DescriptionError(RobocosimError, ValueError):
+    """A robot description (URDF or robot TOML) or one of its options is malformed; the
+    message names the file and the element (joint, link, key) and says what was expected."""
+
+
 class RunFolderError(RobocosimError, ValueError):
     """A run folder is missing files or holds something unreadable."""

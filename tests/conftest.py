@@ -1,17 +1,45 @@
-"""Session-wide fixtures: the bundled FMUs are built once, into a temporary folder.
+"""Session-wide fixtures: the bundled FMUs are built once, into a temporary folder, and
+derived robots are cached in another.
 
 Every command that needs the bundled plant (``plant.fmu = "bundled"``) finds these builds
-through ``ROBOCOSIM_FMU_BUILD_DIR``, subprocesses included; nothing is written into the
-source tree.
+through ``ROBOCOSIM_FMU_BUILD_DIR``, and every derived robot its cache through
+``ROBOCOSIM_CACHE_DIR``, subprocesses included; nothing is written into the source tree.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
+import tempfile
+from pathlib import Path
 
 import pytest
 
+from controller.robots.derive.cache import CACHE_VARIABLE
 from fmus.build import BUILD_DIR_VARIABLE, build_bundled
+
+
+_PREVIOUS_CACHE = os.environ.get(CACHE_VARIABLE)
+
+
+def pytest_configure(config):
+    """Point the robot cache into a temporary folder before any test module is imported
+    (some derive a bundled robot at import)."""
+    os.environ[CACHE_VARIABLE] = tempfile.mkdtemp(prefix="robocosim-robot-cache-")
+
+
+def pytest_unconfigure(config):
+    shutil.rmtree(os.environ.get(CACHE_VARIABLE, ""), ignore_errors=True)
+    if _PREVIOUS_CACHE is None:
+        os.environ.pop(CACHE_VARIABLE, None)
+    else:
+        os.environ[CACHE_VARIABLE] = _PREVIOUS_CACHE
+
+
+@pytest.fixture(scope="session")
+def robot_cache() -> Path:
+    """The session's cache of derived robots."""
+    return Path(os.environ[CACHE_VARIABLE])
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -1,12 +1,15 @@
 """Robot models: the known structure of a manipulator, parameterised by (a_d, a_k).
 
-``get(name)`` returns a :class:`~controller.robots.base.RobotModel`; the generic kernels
-(``jacobian(model.token, q, a_k)``, ...) are re-exported here.
+Every robot enters as a description (:mod:`controller.robots.description`), from which
+:mod:`controller.robots.derive` derives its model and prints its kernels. ``get(name)``
+returns a bundled robot (``controller/robots/descriptions/NAME.toml``, derived on first use
+and cached), ``load(DIR)`` the robot of a derived folder; both return a
+:class:`~controller.robots.base.RobotModel`. The generic kernels (``jacobian(model.token,
+q, a_k)``, ...) are re-exported here.
 """
 
 from __future__ import annotations
 
-from controller.robots import elbow3r, planar2r
 from controller.robots.base import (
     Kernels,
     RobotModel,
@@ -20,19 +23,15 @@ from controller.robots.base import (
     jacobian_dot,
     register,
 )
-
-MODELS: dict[str, RobotModel] = {m.name: m for m in (planar2r.MODEL, elbow3r.MODEL)}
+from controller.robots.loading import bundled, bundled_names, load
 
 
 def get(name: str) -> RobotModel:
-    """The robot model called ``name``; ``KeyError`` naming the known ones otherwise."""
-    try:
-        return MODELS[name]
-    except KeyError:
-        raise KeyError(f"unknown robot model {name!r}; expected one of {sorted(MODELS)}") from None
+    """The bundled robot model called ``name``; ``KeyError`` naming the known ones otherwise."""
+    return bundled(name)
 
 
 __all__ = [
-    "Kernels", "RobotModel", "register", "get", "MODELS",
+    "Kernels", "RobotModel", "register", "get", "load", "bundled_names",
     "fkine", "jacobian", "jacobian_dot", "Y_k", "Y_d", "inertia", "coriolis", "gravity",
 ]

@@ -129,6 +129,8 @@ class RobotModel:
     parameters : callable
         ``parameters(physical) -> (a_d, a_k)``: the true parameter vectors for the given
         physical parameters (missing keys take their defaults).
+    folder : str, optional
+        The derived folder the model was loaded from (``model.toml``, ``kernels.py``, ...).
     """
 
     name: str
@@ -141,6 +143,7 @@ class RobotModel:
     parameters: Callable[[Mapping[str, float]], tuple[np.ndarray, np.ndarray]] = field(
         repr=False
     )
+    folder: str | None = None
 
     @property
     def n(self) -> int:

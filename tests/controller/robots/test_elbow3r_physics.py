@@ -1,4 +1,5 @@
-"""The elbow arm's model against its physical description, written here independently.
+"""The derived elbow arm (controller/robots/descriptions/elbow3r.toml) against its physical
+description, written here independently.
 
 The identities of test_robots.py (Properties 1-4) hold for any self-consistent set of
 formulas, even a wrongly derived one. These tests rebuild the arm from rotation matrices,
@@ -14,10 +15,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from controller import robots
-from controller.robots import elbow3r
 
-MODEL = elbow3r.MODEL
-TOKEN = elbow3r.Elbow3R()
+MODEL = robots.get("elbow3r")
+TOKEN = MODEL.token
+G0 = 9.81
 E_Y = np.array([0.0, 1.0, 0.0])
 E_Z = np.array([0.0, 0.0, 1.0])
 
@@ -68,7 +69,7 @@ def chain(q, p):
 def potential_energy(q, p):
     """P = g0 sum m_k z_k (J), the height of each centre of mass above the base."""
     links, _, _, _ = chain(q, p)
-    return p["g0"] * sum(m * com[2] for _, com, m, _ in links)
+    return G0 * sum(m * com[2] for _, com, m, _ in links)
 
 
 def kinetic_energy_numerical(q, qd, p, eps=1e-5):

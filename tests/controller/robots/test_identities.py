@@ -1,4 +1,5 @@
-"""The paper's identities on every robot model: Properties 1-4 at random states."""
+"""The paper's identities on every bundled robot model (derived from its description):
+Properties 1-4 at random states, and the paper plant's printed parameters."""
 
 from __future__ import annotations
 
@@ -11,9 +12,9 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from controller import robots
-from controller.robots import planar2r
 
-MODELS = sorted(robots.MODELS.values(), key=lambda m: m.name)
+MODELS = [robots.get(name) for name in robots.bundled_names()]
+PLANAR = robots.get("planar2r")
 finite = st.floats(-3.0, 3.0, allow_nan=False, width=64)
 
 
@@ -112,7 +113,7 @@ def test_jacobian_dot_is_time_derivative_along_qd(model, data):
 
 
 def test_true_parameters_match_the_papers_printed_vectors():
-    a_d, a_k = planar2r.MODEL.true_parameters()
+    a_d, a_k = PLANAR.true_parameters()
     np.testing.assert_allclose(a_k, [2.0000, 3.3856, 0.8000], atol=0.5e-4)
     # A3, A4, A2 round to the printed digits
     np.testing.assert_allclose(a_d[[0, 1, 3]], [7.9628, -0.9600, 10.1495], atol=0.5e-4)
@@ -123,21 +124,21 @@ def test_true_parameters_match_the_papers_printed_vectors():
 
 
 def test_smallest_inertia_eigenvalue_of_the_paper_plant_is_about_0_633():
-    a_d, _ = planar2r.MODEL.true_parameters()
-    lam = [np.linalg.eigvalsh(robots.inertia(planar2r.Planar2R(), np.array([0.0, q2]), a_d)).min()
+    a_d, _ = PLANAR.true_parameters()
+    lam = [np.linalg.eigvalsh(robots.inertia(PLANAR.token, np.array([0.0, q2]), a_d)).min()
            for q2 in np.linspace(-math.pi, math.pi, 721)]
     assert min(lam) == pytest.approx(0.633, abs=2e-3)
 
 
 def test_initial_pose_is_offset_from_the_circle_start_by_6_cm():
-    _, a_k = planar2r.MODEL.true_parameters()
-    x0 = robots.fkine(planar2r.Planar2R(), np.array([math.pi / 12, math.pi / 3]), a_k)
+    _, a_k = PLANAR.true_parameters()
+    x0 = robots.fkine(PLANAR.token, np.array([math.pi / 12, math.pi / 3]), a_k)
     np.testing.assert_allclose(x0 - [1.6754 + 0.3, 3.9950], [0.06, 0.0], atol=1e-4)
 
 
 def test_unknown_physical_parameter_is_rejected_by_name():
     with pytest.raises(KeyError, match="tool_weight"):
-        planar2r.MODEL.true_parameters({"tool_weight": 1.0})
+        PLANAR.true_parameters({"tool_weight": 1.0})
 
 
 def test_unregistered_token_names_the_registered_models():
@@ -146,5 +147,5 @@ def test_unregistered_token_names_the_registered_models():
     class Unknown(NamedTuple):
         n: int = 2
 
-    with pytest.raises(TypeError, match="Planar2R"):
+    with pytest.raises(TypeError, match="Robot_planar2r_"):
         robots.jacobian(Unknown(), np.zeros(2), np.zeros(3))

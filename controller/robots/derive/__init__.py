@@ -1,0 +1,6 @@
+"""Deriving a robot model from its description (paper Sec. II) and printing its kernels."""
+
+from controller.robots.derive.derivation import derive
+from controller.robots.derive.model import DerivedModel, Entry
+
+__all__ = ["derive", "DerivedModel", "Entry"]

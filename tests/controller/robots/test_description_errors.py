@@ -1,0 +1,139 @@
+"""Bad descriptions: each case is one DescriptionError whose one-line message names the
+element (joint, link, key) and says what was expected."""
+
+from __future__ import annotations
+
+import pytest
+
+from controller.robots import description
+from controller.robots.description import Options
+from cosim.errors import DescriptionError
+
+INERTIAL = ('<inertial><origin xyz="0.2 0 0"/><mass value="{mass}"/>'
+            '<inertia ixx="{ixx}" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial>')
+
+
+def link(name, mass=1.0, ixx=0.01, inertial=True):
+    body = INERTIAL.format(mass=mass, ixx=ixx) if inertial else ""
+    return f'<link name="{name}">{body}</link>'
+
+
+def joint(name, parent, child, kind="revolute", xyz="0.5 0 0"):
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+            f'<child link="{child}"/><origin xyz="{xyz}"/><axis xyz="0 0 1"/></joint>')
+
+
+def two_link_arm(**changes):
+    parts = {
+        "links": [link("base", inertial=False), link("a"), link("b"),
+                  link("tip", inertial=False)],
+        "joints": [joint("j1", "base", "a", xyz="0 0 0"), joint("j2", "a", "b"),
+                   joint("tip_fix", "b", "tip", kind="fixed")],
+    }
+    parts.update(changes)
+    return "<robot name='arm'>" + "".join(parts["links"] + parts["joints"]) + "</robot>"
+
+
+def read(tmp_path, text, options=None):
+    path = tmp_path / "arm.urdf"
+    path.write_text(text)
+    return description.read(path, options)
+
+
+def refused(tmp_path, text, options=None) -> str:
+    with pytest.raises(DescriptionError) as info:
+        read(tmp_path, text, options)
+    message = str(info.value)
+    assert "\n" not in message
+    return message
+
+
+def test_the_good_arm_reads(tmp_path):
+    chain = read(tmp_path, two_link_arm())
+    assert chain.active == ("j1", "j2") and chain.tip == "tip"
+    assert [p.name for p in chain.parameters][:1] == ["j2_x"]
+
+
+def test_closed_kinematic_loop_names_the_link_and_both_joints(tmp_path):
+    text = two_link_arm(joints=[joint("j1", "base", "a", xyz="0 0 0"), joint("j2", "a", "b"),
+                                joint("j3", "base", "b"),
+                                joint("tip_fix", "b", "tip", kind="fixed")])
+    message = refused(tmp_path, text)
+    assert "closed kinematic loop" in message and "'b'" in message and "j2" in message
+
+
+def test_floating_base_is_refused_by_joint(tmp_path):
+    text = two_link_arm(joints=[joint("free", "base", "a", kind="floating"),
+                                joint("j2", "a", "b"), joint("tip_fix", "b", "tip", "fixed")])
+    message = refused(tmp_path, text)
+    assert "joint free" in message and "floating base" in message
+
+
+def test_tip_that_is_not_a_link(tmp_path):
+    message = refused(tmp_path, two_link_arm(), Options(tip="flange"))
+    assert "tip flange" in message and "not a link" in message
+
+
+def test_active_joint_off_the_chain_to_the_tip(tmp_path):
+    message = refused(tmp_path, two_link_arm(), Options(tip="a", joints=("j1", "j2")))
+    assert "j2" in message and "not on the chain" in message
+
+
+def test_task_size_must_equal_the_number_of_active_joints(tmp_path):
+    message = refused(tmp_path, two_link_arm(), Options(task=("x", "y", "z")))
+    assert "task" in message and "expected 2" in message
+
+
+def test_moving_link_without_inertial(tmp_path):
+    text = two_link_arm(links=[link("base", inertial=False), link("a", inertial=False),
+                               link("b"), link("tip", inertial=False)])
+    message = refused(tmp_path, text)
+    assert message.endswith("link a: a moving link has no inertial; expected one (mass, com, "
+                            "inertia) unless it is a massless leaf frame")
+
+
+def test_massless_tip_frame_is_accepted(tmp_path):
+    assert read(tmp_path, two_link_arm()).link("tip").inertial is None
+
+
+@pytest.mark.parametrize("mass", [0.0, -1.0])
+def test_non_positive_mass(tmp_path, mass):
+    text = two_link_arm(links=[link("base", inertial=False), link("a"), link("b", mass=mass),
+                               link("tip", inertial=False)])
+    message = refused(tmp_path, text)
+    assert "link b mass" in message and "expected a mass > 0" in message
+
+
+def test_inertia_that_is_not_positive_definite(tmp_path):
+    text = two_link_arm(links=[link("base", inertial=False), link("a", ixx=-0.01), link("b"),
+                               link("tip", inertial=False)])
+    message = refused(tmp_path, text)
+    assert "link a inertia" in message and "positive definite" in message
+
+
+def test_joint_named_twice(tmp_path):
+    text = two_link_arm(joints=[joint("j1", "base", "a", xyz="0 0 0"), joint("j1", "a", "b"),
+                                joint("tip_fix", "b", "tip", kind="fixed")])
+    assert "joint j1: named twice" in refused(tmp_path, text)
+
+
+def test_xml_entities_are_refused(tmp_path):
+    text = ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaa">]>'
+            '<robot name="x">&a;</robot>')
+    assert "refused" in refused(tmp_path, text)
+
+
+def test_unknown_robot_toml_key_is_named(tmp_path):
+    path = tmp_path / "robot.toml"
+    path.write_text('urdf = "arm.urdf"\ntipp = "tip"\n')
+    (tmp_path / "arm.urdf").write_text(two_link_arm())
+    with pytest.raises(DescriptionError, match="tipp: unknown key"):
+        description.read(path)
+
+
+def test_inline_chain_names_an_unknown_parameter(tmp_path):
+    path = tmp_path / "robot.toml"
+    path.write_text('[[joint]]\nname = "j"\ntype = "revolute"\nparent = "b"\nchild = "l"\n'
+                    'origin = ["len", 0, 0]\n[[link]]\nname = "b"\n[[link]]\nname = "l"\n')
+    with pytest.raises(DescriptionError, match="joint j origin x: parameter 'len' is not in"):
+        description.read(path)
