@@ -1,12 +1,15 @@
 """The plant FMU's Python twin: the same plant, parameters, checks and integrator.
 
-:class:`Planar2RTwin` advances M(q) qdd + C(q, qd) qd = tau - diag(damping) qd with the
-FMU's fixed-step RK4 at ``solver_step``, inputs held over each communication step, in
-torque mode (``input_mode = 0``) or velocity-servo mode (``input_mode = 1``). M, C, f and J
-come from the robot model (:mod:`controller.robots.planar2r`) with the true (a_d, a_k) of
-the physical parameters; the parameter names, defaults and checks come from the FMU's own
-variable table (``fmus/Planar2R/variables.toml``), so that the twin and the FMU cannot
-drift apart. The twin agrees with the FMU to rounding (about 1e-13 rad over 10 s).
+:class:`PlantTwin` advances M(q) qdd + C(q, qd) qd + g(q) = tau - diag(damping) qd of a
+generated plant FMU (:mod:`fmus.generate`) with the FMU's fixed-step RK4 at ``solver_step``,
+inputs held over each communication step, in torque mode (``input_mode = 0``) or
+velocity-servo mode (``input_mode = 1``). M, C, g, f and J come from the derived robot
+model (its numba kernels print the same operations as the FMU's C library) with the true
+(a_d, a_k) of the physical parameters; the parameter names, defaults and checks come from
+the FMU's own variable table (``variables.toml``), so that the twin and the FMU cannot drift
+apart. The order of every sum and of the Cholesky solve is the C model's
+(``fmus/generate/plant_c.py``), so the two agree to rounding. :class:`Planar2RTwin` is the
+twin of the bundled plant.
 """
 
 from __future__ import annotations
@@ -17,10 +20,11 @@ from typing import Mapping
 
 import numpy as np
 
-from controller.robots import coriolis, fkine, inertia, jacobian, planar2r
+from controller import robots
+from controller.robots import RobotModel, coriolis, description, fkine, gravity, inertia, jacobian
 from fmus.variables import ModelTable, load_model
 
-__all__ = ["Planar2RTwin", "OUTPUTS", "MODEL_DIR"]
+__all__ = ["PlantTwin", "Planar2RTwin", "OUTPUTS", "MODEL_DIR"]
 
 MODEL_DIR = Path(__file__).resolve().parent / "Planar2R"
 #: The order of :meth:`Planar2RTwin.outputs`.
@@ -28,24 +32,65 @@ OUTPUTS = ("q1", "q2", "qd1", "qd2", "x1", "x2", "xd1", "xd2")
 #: Same tolerance as the FMU's doStep (fmus/common/solver.c), in solver steps.
 TIME_TOLERANCE = 1e-6
 
-_TABLE: ModelTable | None = None
+_TABLES: dict[Path, ModelTable] = {}
 
 
-def _table() -> ModelTable:
-    global _TABLE
-    if _TABLE is None:
-        _TABLE = load_model(MODEL_DIR)
-    return _TABLE
+def _table(model_dir: Path) -> ModelTable:
+    if model_dir not in _TABLES:
+        _TABLES[model_dir] = load_model(model_dir)
+    return _TABLES[model_dir]
 
 
-class Planar2RTwin:
-    """The plant of the Planar2R FMU, in Python.
+def solve_spd(M: np.ndarray, b) -> list[float]:
+    """M^-1 b by Cholesky, loop for loop as the C model's solveSpd."""
+    n = len(b)
+    L = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(i + 1):
+            s = float(M[i, j])
+            for k in range(j):
+                s -= L[i][k] * L[j][k]
+            L[i][j] = math.sqrt(s) if i == j else s / L[j][j]
+    y = [0.0] * n
+    for i in range(n):
+        s = b[i]
+        for k in range(i):
+            s -= L[i][k] * y[k]
+        y[i] = s / L[i][i]
+    x = [0.0] * n
+    for i in reversed(range(n)):
+        s = y[i]
+        for k in range(i + 1, n):
+            s -= L[k][i] * x[k]
+        x[i] = s / L[i][i]
+    return x
+
+
+def _check_inertias(robot: RobotModel, values: Mapping[str, float]) -> None:
+    """The FMU's checkParameters: each moving link's inertia tensor positive definite."""
+    chain = description.read(Path(robot.folder) / "description.toml")
+    for link in chain.links:
+        if link.inertial is None:
+            continue
+        e = [float(values[s]) if s else 0.0 for s in link.inertial.inertia]
+        tensor = np.array([[e[0], e[1], e[2]], [e[1], e[3], e[4]], [e[2], e[4], e[5]]])
+        if not np.linalg.eigvalsh(tensor).min() > 0:
+            raise ValueError(f"link {link.name}: the inertia tensor (ixx ixy ixz iyy iyz izz "
+                             f"= {' '.join(f'{v:g}' for v in e)}) is not positive definite; "
+                             "expected one")
+
+
+class PlantTwin:
+    """The plant of a generated plant FMU, in Python.
 
     Parameters
     ----------
+    model_dir : path
+        The FMU's model folder (its ``variables.toml``).
+    robot : RobotModel
+        The derived robot model the plant was generated from.
     parameters : mapping, optional
-        FMU parameter values by name (``m1``, ``tool_angle``, ``input_mode``, ``solver_step``,
-        ...); missing ones take the FMU's start values. SI units.
+        FMU parameter values by name; missing ones take the FMU's start values. SI units.
     start_time : float
         Time of the initial state (s).
 
@@ -54,20 +99,15 @@ class Planar2RTwin:
     KeyError
         A name is not a parameter of the FMU.
     ValueError
-        A value the FMU would refuse (non-finite, non-positive mass, length, inertia or step,
-        negative damping or servo gain, input_mode not 0 or 1); the message names it.
-
-    Examples
-    --------
-    >>> twin = Planar2RTwin({"damping1": 0.1})
-    >>> twin.set_inputs(tau=[1.0, 0.0])
-    >>> twin.do_step(0.0, 0.005)
-    >>> twin.outputs().shape
-    (8,)
+        A value the FMU would refuse (non-finite, non-positive mass or step, negative damping
+        or servo gain, input_mode not 0 or 1, an inertia tensor that is not positive
+        definite); the message names it.
     """
 
-    def __init__(self, parameters: Mapping[str, float] | None = None, start_time: float = 0.0):
-        table = _table()
+    def __init__(self, model_dir: Path | str, robot: RobotModel,
+                 parameters: Mapping[str, float] | None = None, start_time: float = 0.0):
+        self._dir = Path(model_dir).resolve()
+        table = _table(self._dir)
         values = dict(table.defaults)
         for name, value in (parameters or {}).items():
             if name not in values:
@@ -76,16 +116,26 @@ class Planar2RTwin:
             table.variable(name).check(value)
             values[name] = value
         self.parameters = values
-        physical = {k: float(values[k]) for k in planar2r.PHYSICAL_DEFAULTS}
-        self._a_d, self._a_k = planar2r.MODEL.true_parameters(physical)
-        self._token = planar2r.MODEL.token
+        _check_inertias(robot, values)
+        self.n = robot.n
+        physical = {k: float(values[k]) for k in robot.physical_defaults}
+        self._a_d, self._a_k = robot.true_parameters(physical)
+        self._token = robot.token
         self._servo = int(values["input_mode"]) == 1
         self._dt = float(values["solver_step"])
         self._start, self._steps = float(start_time), 0
-        self._x = np.array([values["q1_start"], values["q2_start"], values["qd1_start"],
-                            values["qd2_start"], 0.0, 0.0], dtype=float)
-        self._tau = (0.0, 0.0)
-        self._qd_cmd = (0.0, 0.0)
+        idx = range(1, self.n + 1)
+        self._damping = [float(values[f"damping{i}"]) for i in idx]
+        self._x = np.array([values[f"q{i}_start"] for i in idx]
+                           + [values[f"qd{i}_start"] for i in idx] + [0.0] * self.n, float)
+        self._tau = (0.0,) * self.n
+        self._qd_cmd = (0.0,) * self.n
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        idx = range(1, self.n + 1)
+        return tuple([f"q{i}" for i in idx] + [f"qd{i}" for i in idx]
+                     + [f"x{i}" for i in idx] + [f"xd{i}" for i in idx])
 
     @property
     def time(self) -> float:
@@ -94,23 +144,22 @@ class Planar2RTwin:
 
     @property
     def state(self) -> np.ndarray:
-        """[q1, q2, qd1, qd2, servo_integral1, servo_integral2] (a copy)."""
+        """[q, qd, servo_integral] (a copy)."""
         return self._x.copy()
 
     def set_inputs(self, tau=None, qd_cmd=None) -> None:
-        """Hold joint torques ``tau`` (N.m) and/or velocity commands ``qd_cmd`` (rad/s).
+        """Hold joint torques ``tau`` and/or velocity commands ``qd_cmd`` (SI).
 
         In torque mode ``qd_cmd`` is ignored, in velocity-servo mode ``tau``, as in the FMU.
         """
-        names = {"tau": ("tau1", "tau2"), "qd_cmd": ("qd1_cmd", "qd2_cmd")}
-        for key, value in (("tau", tau), ("qd_cmd", qd_cmd)):
+        for key, prefix, value in (("tau", "tau{}", tau), ("qd_cmd", "qd{}_cmd", qd_cmd)):
             if value is None:
                 continue
             value = np.asarray(value, dtype=float)
-            if value.shape != (2,):
-                raise ValueError(f"{key}: expected 2 values, got shape {value.shape}")
-            for name, v in zip(names[key], value.tolist()):
-                _table().variable(name).check(v)
+            if value.shape != (self.n,):
+                raise ValueError(f"{key}: expected {self.n} values, got shape {value.shape}")
+            for i, v in enumerate(value.tolist(), start=1):
+                _table(self._dir).variable(prefix.format(i)).check(v)
             setattr(self, f"_{key}", tuple(value.tolist()))
 
     def do_step(self, t: float, h: float) -> None:
@@ -135,39 +184,44 @@ class Planar2RTwin:
             self._steps += 1
 
     def outputs(self) -> np.ndarray:
-        """[q1, q2, qd1, qd2, x1, x2, xd1, xd2]: x = f(q), xd = J(q) qd (true kinematics)."""
-        q, qd = self._x[0:2], self._x[2:4]
+        """[q, qd, x, xd]: x = f(q), xd = J(q) qd (true kinematics)."""
+        n = self.n
+        q, qd = self._x[:n], self._x[n:2 * n]
         x = fkine(self._token, q, self._a_k)
         J = jacobian(self._token, q, self._a_k)
-        xd = (J[0, 0] * qd[0] + J[0, 1] * qd[1], J[1, 0] * qd[0] + J[1, 1] * qd[1])
-        return np.array([*q, *qd, x[0], x[1], *xd])
+        xd = [sum((J[i, j] * qd[j] for j in range(n)), 0.0) for i in range(n)]
+        return np.array([*q, *qd, *x, *xd])
 
     def kinetic_energy(self) -> float:
         """1/2 qd^T M(q) qd (J)."""
-        M = inertia(self._token, self._x[0:2], self._a_d)
-        qd = self._x[2:4]
+        n = self.n
+        M = inertia(self._token, self._x[:n], self._a_d)
+        qd = self._x[n:2 * n]
         return 0.5 * float(qd @ M @ qd)
 
     def derivatives(self, x: np.ndarray) -> np.ndarray:
         """d/dt of the state ``x`` under the held inputs (the FMU's calculateDerivatives)."""
-        q, qd = x[0:2], x[2:4]
+        n = self.n
+        q, qd, integral = x[:n], x[n:2 * n], x[2 * n:]
         M = inertia(self._token, q, self._a_d)
         C = coriolis(self._token, q, qd, self._a_d)
-        w1, w2 = float(qd[0]), float(qd[1])
-        Cqd = (C[0, 0] * w1 + C[0, 1] * w2, C[1, 0] * w1 + C[1, 1] * w2)
-        M11, M12, M22 = M[0, 0], M[0, 1], M[1, 1]
-        tau, de = self._tau, (0.0, 0.0)
-        if self._servo:
-            p = self.parameters
-            v1 = p["servo_kv"] * (self._qd_cmd[0] - w1) + p["servo_ki"] * x[4]
-            v2 = p["servo_kv"] * (self._qd_cmd[1] - w2) + p["servo_ki"] * x[5]
-            tau = ((M11 * v1 + M12 * v2) + Cqd[0], (M12 * v1 + M22 * v2) + Cqd[1])
-            de = (self._qd_cmd[0] - w1, self._qd_cmd[1] - w2)
-        r1 = tau[0] - Cqd[0] - self.parameters["damping1"] * w1
-        r2 = tau[1] - Cqd[1] - self.parameters["damping2"] * w2
-        det = M11 * M22 - M12 * M12
-        return np.array([w1, w2, (M22 * r1 - M12 * r2) / det, (M11 * r2 - M12 * r1) / det,
-                         de[0], de[1]])
+        g = gravity(self._token, q, self._a_d)
+        w = [float(v) for v in qd]
+        bias = [sum((C[i, j] * w[j] for j in range(n)), 0.0) + g[i] for i in range(n)]
+        p = self.parameters
+        rhs, de = [], [0.0] * n
+        for i in range(n):
+            if self._servo:
+                s = 0.0
+                for j in range(n):
+                    s += M[i, j] * (p["servo_kv"] * (self._qd_cmd[j] - w[j])
+                                    + p["servo_ki"] * integral[j])
+                tau = s + bias[i]
+                de[i] = self._qd_cmd[i] - w[i]
+            else:
+                tau = self._tau[i]
+            rhs.append(tau - bias[i] - self._damping[i] * w[i])
+        return np.array([*w, *solve_spd(M, rhs), *de])
 
     def _rk4(self, x0: np.ndarray, h: float) -> np.ndarray:
         """x0 + h/6 (k1 + 2 k2 + 2 k3 + k4), in the FMU's order of operations."""
@@ -176,3 +230,19 @@ class Planar2RTwin:
         k3 = self.derivatives(x0 + (0.5 * h) * k2)
         k4 = self.derivatives(x0 + (1.0 * h) * k3)
         return x0 + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+class Planar2RTwin(PlantTwin):
+    """The twin of the bundled plant (``fmus/Planar2R``, the robot ``planar2r``).
+
+    Examples
+    --------
+    >>> twin = Planar2RTwin({"damping1": 0.1})
+    >>> twin.set_inputs(tau=[1.0, 0.0])
+    >>> twin.do_step(0.0, 0.005)
+    >>> twin.outputs().shape
+    (8,)
+    """
+
+    def __init__(self, parameters: Mapping[str, float] | None = None, start_time: float = 0.0):
+        super().__init__(MODEL_DIR, robots.get("planar2r"), parameters, start_time)

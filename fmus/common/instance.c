@@ -167,6 +167,13 @@ Status enterInitializationMode(ModelInstance *comp, const char *function, double
 
 Status exitInitializationMode(ModelInstance *comp, const char *function) {
     if (!allowedIn(comp, function, NULL, InitializationMode)) return Error;
+#ifdef CHECK_PARAMETERS
+    char problem[512];
+    if (!CHECK_PARAMETERS(&comp->modelData, problem, sizeof problem)) {
+        logError(comp, "%s: %s", function, problem);
+        return Error; /* still in InitializationMode: other values may be set */
+    }
+#endif
     comp->isDirtyValues = true;
     updateValues(comp); /* the initial state, from the final parameter values */
     comp->state = comp->type == CoSimulation ? StepMode : EventMode;

@@ -127,4 +127,10 @@ void calculateDerivatives(ModelData *m, double time);
 /* The outputs that are not states, from the states, inputs and parameters. */
 void calculateOutputs(ModelData *m, double time);
 
+/* Optional: a model whose parameters must hold together (e.g. an inertia tensor that must
+ * be positive definite) defines CHECK_PARAMETERS in config.h as a function
+ * bool f(const ModelData *m, char *message, size_t size) that returns false, with a message
+ * naming the parameters and what was expected, when they do not; exitInitializationMode
+ * then logs it and returns Error. */
+
 #endif

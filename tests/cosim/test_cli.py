@@ -69,7 +69,7 @@ def test_inspect_lists_variables_without_loading_the_binary(bundled_fmus, tmp_pa
     assert main(["inspect", str(broken)]) == 0
     out = capsys.readouterr().out
     assert "FMI 3.0" in out and "CoSimulation" in out
-    assert "tool_angle" in out and "rad" in out
+    assert "tool_length" in out and "q1_start" in out and "rad" in out
 
 
 def test_debug_shows_a_traceback_and_plain_errors_do_not(capsys):

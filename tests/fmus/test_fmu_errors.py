@@ -35,13 +35,6 @@ def test_non_positive_mass_is_refused(fmu):
     assert plant.get_reals(["m1"])[0] == 1.0  # the refused value was not stored
 
 
-def test_zero_length_is_refused(fmu):
-    plant = Plant(fmu)
-    log = refused(plant, plant.set_reals, {"l2": 0.0})
-    assert "l2 = 0: expected a value > 0" in log
-    assert_still_usable(plant)
-
-
 def test_non_positive_solver_step_is_refused(fmu):
     plant = Plant(fmu)
     log = refused(plant, plant.set_reals, {"solver_step": 0.0})
@@ -49,10 +42,23 @@ def test_non_positive_solver_step_is_refused(fmu):
     assert_still_usable(plant)
 
 
-def test_negative_inertia_is_refused(fmu):
-    plant = Plant(fmu)
-    assert "tool_inertia = -0.1: expected a value > 0" in refused(
-        plant, plant.set_reals, {"tool_inertia": -0.1})
+def test_inertia_that_is_not_positive_definite_is_refused_when_initialisation_ends(fmu):
+    """Each value is fine alone; together link 1's tensor (ixx 0.001, iyy 1/3, izz = I1)
+    is not positive definite with I1 < 0: exitInitializationMode says so and stays usable."""
+    plant = Plant(fmu, reals={"I1": -0.1})
+    assert plant.log == []
+    if fmu.version == "2.0":
+        plant.slave.setupExperiment(startTime=0.0)
+        plant.slave.enterInitializationMode()
+    else:
+        plant.slave.enterInitializationMode(startTime=0.0)
+    log = refused(plant, plant.slave.exitInitializationMode)
+    assert "link link1: the inertia tensor" in log and "-0.1" in log
+    assert "not positive definite" in log
+    plant.set_reals({"I1": 1.0 / 3.0})
+    plant.slave.exitInitializationMode()
+    plant.step(0.0, H)
+    assert np.all(np.isfinite(plant.outputs()))
 
 
 def test_negative_damping_or_servo_gain_is_refused(fmu):

@@ -1,4 +1,5 @@
-"""The plant FMU's interface: exactly PLANT.md's table, valid XML, XML and binary agree."""
+"""The bundled plant FMU's interface: the generated plant's table (docs/plant.md's interface
+with the description's physical parameters), valid XML, XML and binary agree."""
 
 from __future__ import annotations
 
@@ -14,7 +15,9 @@ from fmpy.validation import validate_fmu
 from fmus.build import fmi_headers
 from tests.fmus.harness import Plant
 
-# PLANT.md, "The plant FMU's interface", transcribed: name -> (causality, unit, start).
+# The plant FMU's interface (docs/plant.md), with the physical parameters of
+# controller/robots/descriptions/planar2r.toml (the tool angle pi/6 is structure, not a
+# parameter): name -> (causality, unit, start).
 PLANT_TABLE = {
     "tau1": ("input", "N.m", 0.0), "tau2": ("input", "N.m", 0.0),
     "qd1_cmd": ("input", "rad/s", 0.0), "qd2_cmd": ("input", "rad/s", 0.0),
@@ -23,13 +26,17 @@ PLANT_TABLE = {
     "x1": ("output", "m", None), "x2": ("output", "m", None),
     "xd1": ("output", "m/s", None), "xd2": ("output", "m/s", None),
     "l1": ("parameter", "m", 2.0), "l2": ("parameter", "m", 2.0),
+    "tool_length": ("parameter", "m", 1.6),
     "m1": ("parameter", "kg", 1.0), "m2": ("parameter", "kg", 0.75),
     "lc1": ("parameter", "m", 1.0), "lc2": ("parameter", "m", 1.0),
     "I1": ("parameter", "kg.m2", 1.0 * 2.0**2 / 12),
     "I2": ("parameter", "kg.m2", 0.75 * 2.0**2 / 12),
-    "tool_length": ("parameter", "m", 1.6), "tool_mass": ("parameter", "kg", 1.2),
-    "tool_angle": ("parameter", "rad", math.pi / 6),
+    "link1_ixx": ("parameter", "kg.m2", 0.001), "link1_iyy": ("parameter", "kg.m2", 1 / 3),
+    "link2_ixx": ("parameter", "kg.m2", 0.001), "link2_iyy": ("parameter", "kg.m2", 0.25),
+    "tool_mass": ("parameter", "kg", 1.2), "tool_com": ("parameter", "m", 0.8),
     "tool_inertia": ("parameter", "kg.m2", 1.2 * 1.6**2 / 12),
+    "tool_ixx": ("parameter", "kg.m2", 0.001),
+    "tool_iyy": ("parameter", "kg.m2", 1.2 * 1.6**2 / 12),
     "damping1": ("parameter", "N.m.s/rad", 0.0), "damping2": ("parameter", "N.m.s/rad", 0.0),
     "q1_start": ("parameter", "rad", math.pi / 12), "q2_start": ("parameter", "rad", math.pi / 3),
     "qd1_start": ("parameter", "rad/s", 0.0), "qd2_start": ("parameter", "rad/s", 0.0),
@@ -127,8 +134,9 @@ def test_outputs_in_initialization_mode_follow_the_start_parameters(fmu):
         plant.slave.enterInitializationMode()
     else:
         plant.slave.enterInitializationMode(startTime=0.0)
-    plant.set_reals({"q1_start": 0.0, "q2_start": 0.0, "tool_angle": 0.0})
+    plant.set_reals({"q1_start": 0.0, "q2_start": 0.0, "tool_length": 2.0})
     x1, x2 = plant.get_reals(["x1", "x2"])
-    assert (x1, x2) == (2.0 + 2.0 + 1.6, 0.0)  # arm and tool stretched along x
+    # arm stretched along x, the tool turned by pi/6 from it
+    assert (x1, x2) == pytest.approx((2.0 + 2.0 + 2.0 * math.sqrt(3) / 2, 1.0), abs=1e-15)
     plant.slave.exitInitializationMode()
     assert plant.get_reals(["q1"])[0] == 0.0

@@ -8,18 +8,18 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from controller.robots import planar2r
+from controller import robots
 from fmus.twin import OUTPUTS, Planar2RTwin
 from tests.fmus.harness import OUTPUTS as FMU_OUTPUTS
 from tests.fmus.harness import Plant
 
-BAD_VALUES = [("m1", 0.0), ("m2", -0.1), ("l1", -2.0), ("lc2", 0.0), ("I1", 0.0),
-              ("tool_length", 0.0), ("tool_mass", -1.0), ("tool_inertia", 0.0),
-              ("solver_step", -1e-3), ("damping1", -0.1), ("servo_kv", -5.0),
-              ("servo_ki", -1.0), ("input_mode", 2), ("input_mode", -1),
-              ("q1_start", math.nan), ("tool_angle", math.inf)]
-GOOD_VALUES = [("damping1", 0.0), ("servo_kv", 0.0), ("input_mode", 1),
-               ("tool_angle", -1.0), ("q2_start", -3.0), ("solver_step", 1e-4)]
+BAD_VALUES = [("m1", 0.0), ("m2", -0.1), ("tool_mass", -1.0), ("solver_step", -1e-3),
+              ("damping1", -0.1), ("servo_kv", -5.0), ("servo_ki", -1.0), ("input_mode", 2),
+              ("input_mode", -1), ("q1_start", math.nan), ("tool_length", math.inf)]
+# lengths may take any sign (an offset the other way); an inertia entry any value that
+# keeps its tensor positive definite
+GOOD_VALUES = [("damping1", 0.0), ("servo_kv", 0.0), ("input_mode", 1), ("l1", -2.0),
+               ("tool_com", 0.0), ("q2_start", -3.0), ("solver_step", 1e-4), ("I1", 0.5)]
 
 
 def test_twin_defaults_are_the_fmu_start_values_and_the_robot_model_defaults(fmu):
@@ -27,7 +27,7 @@ def test_twin_defaults_are_the_fmu_start_values_and_the_robot_model_defaults(fmu
     starts = {v.name: (int(v.start) if v.type in ("Integer", "Int32") else float(v.start))
               for v in fmu.description.modelVariables if v.causality == "parameter"}
     assert twin.parameters == starts
-    for name, value in planar2r.PHYSICAL_DEFAULTS.items():
+    for name, value in robots.get("planar2r").physical_defaults.items():
         assert twin.parameters[name] == value, name
 
 
@@ -82,3 +82,11 @@ def test_twin_time_is_start_plus_steps_times_solver_step():
     for k in range(1000):
         twin.do_step(2.0 + k * 0.005, 0.005)
     assert twin.time == 2.0 + 5000 * 0.001
+
+
+def test_twin_refuses_an_inertia_that_is_not_positive_definite():
+    """Each entry is a valid number; link 1's tensor with izz = I1 < 0 is not (the FMU
+    refuses it when initialisation ends, tests/fmus/test_fmu_errors.py)."""
+    with pytest.raises(ValueError, match="link link1: the inertia tensor .* not positive "
+                                         "definite"):
+        Planar2RTwin({"I1": -0.1})

@@ -5,6 +5,7 @@
 
 #define initialize planar2rInitialize
 #include "../Planar2R/model.c"
+#include "../Planar2R/planar2r.c" /* the robot library the plant model calls */
 #undef initialize
 
 static unsigned long initialisations = 0;

@@ -1,8 +1,8 @@
 /* VendorArm equations: unit conversion around the bundled plant's (fmus/Planar2R/model.c).
  *
  * angle_1 = q1 [deg], angle_2 = q2 - 90 deg [deg], speeds in deg/s, tool tip in mm and
- * mm/s, torques in N.mm. The link geometry is fixed (PLANT.md); the payload (tool) is a
- * parameter in vendor units. */
+ * mm/s, torques in N.mm. The link geometry is fixed (the bundled arm's); the payload (tool),
+ * a uniform rod, is a parameter in vendor units. */
 #include <math.h>
 
 #include "model.h"
@@ -12,6 +12,7 @@
 #define calculateDerivatives planar2rDerivatives
 #define calculateOutputs planar2rOutputs
 #include "../Planar2R/model.c"
+#include "../Planar2R/planar2r.c" /* the robot library the plant model calls */
 #undef ModelData
 #undef initialize
 #undef calculateDerivatives
@@ -40,11 +41,14 @@ void initialize(ModelData *m) {
     a->l1 = 2.0, a->l2 = 2.0, a->m1 = 1.0, a->m2 = 0.75, a->lc1 = 1.0, a->lc2 = 1.0;
     a->I1 = a->m1 * a->l1 * a->l1 / 12.0;
     a->I2 = a->m2 * a->l2 * a->l2 / 12.0;
+    a->link1_ixx = a->link2_ixx = a->tool_ixx = 0.001;
+    a->link1_iyy = a->I1;
+    a->link2_iyy = a->I2;
     a->damping1 = a->damping2 = 0.0;
     a->tool_mass = m->payload_mass;
     a->tool_length = m->payload_length / 1000.0;
-    a->tool_angle = m->payload_angle * DEG;
-    a->tool_inertia = m->payload_inertia;
+    a->tool_com = 0.5 * a->tool_length;
+    a->tool_inertia = a->tool_iyy = m->payload_inertia;
     a->input_mode = m->drive_mode;
     a->servo_kv = m->drive_kv;
     a->servo_ki = m->drive_ki;

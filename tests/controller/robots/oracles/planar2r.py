@@ -1,4 +1,6 @@
-"""The paper's plant: a planar 2-DOF arm holding an unknown tool (PLANT.md, paper Sec. V).
+"""Test oracle, written by hand: the paper's plant, a planar 2-DOF arm holding an unknown
+tool (docs/plant.md, paper Sec. V). The bundled robot planar2r is derived from its
+description; tests/controller/robots/test_hand_written_oracles.py holds the two together.
 
 Horizontal plane, no gravity. The task-space point x is the tip of a rigid tool fixed at the
 tip of link 2 and rotated by ``tool_angle`` from its axis. Both parameter vectors enter

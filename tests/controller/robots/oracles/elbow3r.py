@@ -1,4 +1,6 @@
-"""A spatial 3-DOF revolute elbow arm under gravity: the second robot model.
+"""Test oracle, written by hand: a spatial 3-DOF revolute elbow arm under gravity. The
+bundled robot elbow3r is derived from its description;
+tests/controller/robots/test_hand_written_oracles.py holds the two together.
 
 Joint 1 turns the base about the vertical z axis (yaw); joints 2 and 3 (shoulder and elbow
 pitch) have parallel horizontal axes, perpendicular to the vertical plane the arm moves in.
