@@ -1,6 +1,6 @@
 """The paper's control laws as pure compiled steps over any robot model.
 
-``get(name)`` returns a :class:`~controller.laws.base.LawSpec`; ``spec.make_params(model,
+``get(name)`` returns a :class:`~controller.laws.spec.LawSpec`; ``spec.make_params(model,
 **gains)`` builds the frozen parameters; :func:`step` runs one step without mutating
 anything; :func:`law_step` is the same kernel on caller-provided output buffers (the
 co-simulation master's hot path).
@@ -9,12 +9,29 @@ co-simulation master's hot path).
 from __future__ import annotations
 
 from controller.laws import (
-    controller1, controller2, estimated_inertia, kinematic, transpose_jacobian,
+    controller1,
+    controller2,
+    estimated_inertia,
+    kinematic,
+    transpose_jacobian,
 )
 from controller.laws.base import (
-    NONFINITE, OK, PROJECTED_BOX, PROJECTED_DET, SINGULAR, STATUS_NAMES, Diagnostics,
-    Estimates, LawSpec, Projection, StepResult, diag_fields, law_step, no_projection, step,
+    NONFINITE,
+    OK,
+    PROJECTED_BOX,
+    PROJECTED_DET,
+    SINGULAR,
+    STATUS_NAMES,
+    Diagnostics,
+    Estimates,
+    Projection,
+    StepResult,
+    diag_fields,
+    law_step,
+    no_projection,
+    step,
 )
+from controller.laws.spec import LawSpec
 
 LAWS: dict[str, LawSpec] = {
     spec.name: spec

@@ -3,7 +3,7 @@
 ``read(path, overrides)`` reads a ``.urdf`` file, or a robot TOML that names a URDF (plus
 options) or holds the chain inline; ``overrides`` (the ``robot derive`` flags) take the place
 of the file's options. Every malformed input raises
-:class:`~cosim.errors.DescriptionError` with one line naming the element.
+:class:`~robocosim.errors.DescriptionError` with one line naming the element.
 :func:`~.resolved.to_toml` writes the resolved form back.
 """
 
@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from controller.robots.description import robot_toml, tree, urdf
-from controller.robots.description.keys import KEYS, Key, fail
+from controller.robots.description.keys import BASIS, JOINT, LINK, TOP, fail
 from controller.robots.description.model import (
     Basis, Chain, Inertial, Joint, Link, Parameter,
 )
@@ -20,7 +20,7 @@ from controller.robots.description.raw import Options
 from controller.robots.description.resolved import as_table, to_toml
 
 __all__ = ["read", "Chain", "Joint", "Link", "Inertial", "Parameter", "Basis", "Options",
-           "KEYS", "Key", "to_toml", "as_table"]
+           "TOP", "JOINT", "LINK", "BASIS", "to_toml", "as_table", "fail"]
 
 
 def read(path: Path | str, overrides: Options | None = None) -> Chain:

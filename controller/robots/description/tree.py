@@ -1,6 +1,6 @@
 """From raw links and joints and the options to a checked :class:`~.model.Chain`.
 
-Each check raises :class:`~cosim.errors.DescriptionError` with one line naming the element:
+Each check raises :class:`~robocosim.errors.DescriptionError` with one line naming the element:
 a joint or link named twice, an unknown joint type or a floating base, a closed kinematic
 loop, a tip that is not a link (or not below the active joints), an active or locked joint
 that is not on the chain, a task size that differs from the number of active joints, a

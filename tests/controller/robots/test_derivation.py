@@ -13,7 +13,7 @@ from controller import robots
 from controller.robots import description
 from controller.robots.derive import cache, derivation
 from controller.robots.derive.basis import BasisError, parse
-from cosim.errors import DescriptionError
+from robocosim.errors import DescriptionError
 
 PLANAR = Path(robots.loading.DESCRIPTIONS) / "planar2r.toml"
 ROOT = Path(__file__).resolve().parents[3]

@@ -7,7 +7,7 @@ import pytest
 
 from controller.robots import description
 from controller.robots.description import Options
-from cosim.errors import DescriptionError
+from robocosim.errors import DescriptionError
 
 INERTIAL = ('<inertial><origin xyz="0.2 0 0"/><mass value="{mass}"/>'
             '<inertia ixx="{ixx}" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial>')

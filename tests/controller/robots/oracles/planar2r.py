@@ -150,7 +150,7 @@ PHYSICAL_DEFAULTS: Mapping[str, float] = {
 
 
 def parameters(p: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    """True (a_d, a_k) from the physical parameters of PLANT.md (SI units).
+    """True (a_d, a_k) from the physical parameters of docs/plant.md (SI units).
 
     The tool is a uniform rod of length ``tool_length`` whose centre of mass lies halfway
     along it; ``tool_inertia`` is about that centre.
