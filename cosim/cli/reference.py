@@ -3,7 +3,8 @@
     python -m cosim.cli.reference docs           # write the generated pages
     python -m cosim.cli.reference docs --check   # exit 1 if one differs from the code
 
-The key tables come from the declarations the validators read through
+The key tables (scenario, port map, sweep file, robot description) come from the
+declarations the validators read through
 (:mod:`robocosim.keys`), the CLI page from the argument parser itself, and the layer
 diagram from pyproject.toml's import-linter contract, so none of them can drift from what
 the code does; tests/test_docs.py fails when a committed page does.
@@ -87,6 +88,33 @@ def sweep_page() -> str:
         "### Distributions\n", markdown(draws.FORMS)])
 
 
+def robot_page() -> str:
+    from controller.robots.description import keys as robot_keys
+
+    return "\n".join([
+        HEADER, "# Robot-description keys\n",
+        "A robot enters robocosim as a URDF or a robot TOML (`robocosim robot derive "
+        "DESCRIPTION --out DIR`; docs/robots.md says how it becomes a model). A robot TOML "
+        "either names a URDF and adds options, or holds the chain inline. Every key is "
+        "checked, and an error names the file, the element and what was expected. The "
+        "`robot derive` flags --joints, --lock, --tip, --task, --gravity and --name take the "
+        "place of the keys of the same names.\n",
+        "Parameters: a translation written as a nonzero number (a joint origin, a centre of "
+        "mass), every mass and every nonzero inertia entry is a physical parameter (with a "
+        "URDF, named `<joint>_x`, `<link>_mass`, `<link>_com_x`, `<link>_ixx`, ...; inline, "
+        "a slot may hold a name of [parameters]); an exact 0, every rotation, the joint "
+        "types and the lock values are structure. A prismatic joint has `<joint>_scale`, "
+        "true value 1.\n",
+        "## Top level\n", markdown(robot_keys.TOP),
+        "## [[joint]] (inline chain)\n", markdown(robot_keys.JOINT, "joint."),
+        "## [[link]] (inline chain)\n", markdown(robot_keys.LINK, "link."),
+        "## [basis]\n", markdown(robot_keys.BASIS, "basis."),
+        "Each entry is `\"name\" = \"expression\"`: Python syntax over the physical "
+        "parameters (or the derived entries' names), with numbers, + - * / **, pi, sqrt, "
+        "sin, cos, tan; read without evaluation. The entries must span the derived basis "
+        "(as many, each a linear combination of its entries, independent).\n"])
+
+
 def cli_page() -> str:
     from cosim.cli import build_parser
 
@@ -117,7 +145,7 @@ def layers_block() -> str:
 
 
 PAGES = {"scenario-keys.md": scenario_page, "portmap-keys.md": portmap_page,
-         "sweep-keys.md": sweep_page, "cli.md": cli_page}
+         "sweep-keys.md": sweep_page, "robot-keys.md": robot_page, "cli.md": cli_page}
 
 
 def generated(folder: Path) -> dict[Path, str]:
