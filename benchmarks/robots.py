@@ -42,11 +42,45 @@ def derive_times() -> dict[str, float]:
     return {"cold_s": cold, "cached_s": warm}
 
 
+def _loop(kernel, nargs: int):
+    """A compiled loop calling ``kernel`` n times (q nudged each time, so that nothing is
+    hoisted out of the loop); returns a sum of one output entry, so nothing is dropped."""
+    import numba
+
+    if nargs == 2:
+        @numba.njit
+        def loop(q, b, n):
+            q = q.copy()
+            acc = 0.0
+            for _ in range(n):
+                q[0] += 1e-9
+                acc += kernel(q, b).ravel()[0]
+            return acc
+    elif nargs == 3:
+        @numba.njit
+        def loop(q, b, c, n):
+            q = q.copy()
+            acc = 0.0
+            for _ in range(n):
+                q[0] += 1e-9
+                acc += kernel(q, b, c).ravel()[0]
+            return acc
+    else:
+        @numba.njit
+        def loop(q, b, c, d, n):
+            q = q.copy()
+            acc = 0.0
+            for _ in range(n):
+                q[0] += 1e-9
+                acc += kernel(q, b, c, d).ravel()[0]
+            return acc
+    return loop
+
+
 def kernel_costs(number: int, repeat: int) -> dict[str, dict[str, float]]:
-    """Each kernel of the generated planar2r and of the hand-written oracle, compiled entry
-    points called with the same arguments (us per call)."""
+    """Each kernel of the generated planar2r and of the hand-written oracle, called from a
+    compiled loop with the same arguments (ns per call, median over ``repeat`` loops)."""
     from controller import robots
-    from controller._jit import compiled_for
     from controller.robots.base import _kernels_of
     sys.path.insert(0, str(ROOT))
     from tests.controller.robots.oracles import planar2r as hand
@@ -59,11 +93,15 @@ def kernel_costs(number: int, repeat: int) -> dict[str, dict[str, float]]:
             "Y_k": (q, z), "Y_d": (q, qd, z, zd), "inertia": (q, a_d),
             "coriolis": (q, qd, a_d), "gravity": (q, a_d)}
     out = {}
+    calls = 100 * number
     for name, a in args.items():
-        ours = compiled_for(getattr(_kernels_of(derived.token), name), *a)
-        theirs = compiled_for(getattr(hand.KERNELS, name), *a)
-        out[name] = {"generated_us": median_us(lambda: ours(*a), number, repeat),
-                     "hand_us": median_us(lambda: theirs(*a), number, repeat)}
+        costs = {}
+        for label, kernel in (("generated", getattr(_kernels_of(derived.token), name)),
+                              ("hand", getattr(hand.KERNELS, name))):
+            loop = _loop(kernel, len(a))
+            loop(*a, 10)
+            costs[f"{label}_ns"] = 1e3 * median_us(lambda: loop(*a, calls), 1, repeat) / calls
+        out[name] = costs
     return out
 
 
@@ -107,10 +145,10 @@ def main(argv=None) -> int:
     d = derive_times()
     print(f"derive elbow3r (3-DOF spatial): {d['cold_s']:.2f} s cold, {d['cached_s']:.4f} s "
           f"from the cache ({d['cold_s'] / d['cached_s']:.0f}x) (target < 60 s, instant)")
-    print("planar2r kernels, generated vs hand-written (us per call, compiled)")
+    print("planar2r kernels, generated vs hand-written (ns per call in a compiled loop)")
     for name, t in kernel_costs(number, repeat).items():
-        print(f"  {name:14s} {t['generated_us']:7.3f} {t['hand_us']:7.3f}   "
-              f"{t['generated_us'] / t['hand_us']:5.2f}x (target <= 1x)")
+        print(f"  {name:14s} {t['generated_ns']:7.1f} {t['hand_ns']:7.1f}   "
+              f"{t['generated_ns'] / t['hand_ns']:5.2f}x (target <= 1x)")
     two, three = law_step("planar2r", number, repeat), law_step("elbow3r", number, repeat)
     print(f"Controller I step: 2-DOF {two:.3f} us, 3-DOF {three:.3f} us, "
           f"{three / two:.2f}x (target <= 2x)")

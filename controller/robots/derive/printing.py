@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import keyword
 
+import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
@@ -26,13 +27,16 @@ class KernelPrinter(PythonCodePrinter):
     """Python (math module) with indexed arrays as ``q[0]`` and floats to 17 digits."""
 
     def _print_Indexed(self, expr):
-        return f"{expr.base}[{', '.join(self._print(i) for i in expr.indices)}]"
+        return f"{expr.base}[{', '.join(str(int(i)) for i in expr.indices)}]"
 
     def _print_Float(self, expr):
         return repr(float(expr))
 
     def _print_Rational(self, expr):
         return f"{expr.p}/{expr.q}" if expr.q != 1 else str(expr.p)
+
+    def _print_Integer(self, expr):
+        return f"{int(expr)}.0" if int(expr) == 0 else str(int(expr))
 
 
 def joint_definitions(symbols: set, model: DerivedModel, cos: str, sin: str,
@@ -62,8 +66,10 @@ def python_kernel(spec: KernelSpec, model: DerivedModel, printer: KernelPrinter)
         else set()
     body = joint_definitions(used, model, "math.cos", "math.sin", "    {} = {}")
     body += [f"    {name} = {printer.doprint(expr)}" for name, expr in replacements]
-    body.append(f"    {spec.out} = np.zeros({spec.shape if len(spec.shape) > 1 else spec.shape[0]})")
-    for index, expr in entries:
+    body.append(f"    {spec.out} = np.empty({spec.shape if len(spec.shape) > 1 else spec.shape[0]})")
+    values = dict(entries)
+    for index in np.ndindex(*spec.shape):  # every entry, zeros too, as the C library does
+        expr = values.get(tuple(index), sp.Integer(0))
         body.append(f"    {spec.out}[{', '.join(map(str, index))}] = {printer.doprint(expr)}")
     body.append(f"    return {spec.out}")
     return "\n".join([f"@jit\ndef {spec.name}({', '.join(spec.args)}):",
