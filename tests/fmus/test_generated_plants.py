@@ -40,8 +40,8 @@ class Arm:
             self.fmus[version] = BuiltFmu(version, path, unzip, read_model_description(str(path)))
 
     def names(self, prefix: str) -> list[str]:
-        return [f"{prefix}{i + 1}" for i in range(self.d.model.n)] if "{" not in prefix else \
-            [prefix.format(i + 1) for i in range(self.d.model.n)]
+        """tau1.., q1.., qd1.. of this arm's plant."""
+        return [f"{prefix}{i + 1}" for i in range(self.d.model.n)]
 
 
 _ARMS: dict[str, Arm] = {}
@@ -155,8 +155,8 @@ def test_c_library_computes_what_the_numba_kernels_compute(arm, tmp_path):
             (call("coriolis", (n, n), q, qd, a_d), robots.coriolis(tok, q, qd, a_d)),
             (call("gravity", n, q, a_d), robots.gravity(tok, q, a_d)),
         ]
-        for got, expected in pairs:
-            np.testing.assert_allclose(got, expected, rtol=1e-13, atol=1e-13)
+        for got, expected in pairs:  # the same operations: the same bits
+            np.testing.assert_array_equal(got, expected)
     physical = np.array([p.value for p in arm.d.chain.parameters])
     got_d, got_k = np.zeros(pd), np.zeros(pk)
     c[f"{arm.ident}_parameters"](*[x.ctypes.data_as(ctypes.c_void_p)
