@@ -105,12 +105,13 @@ def kernel_costs(number: int, repeat: int) -> dict[str, dict[str, float]]:
     return out
 
 
-def law_step(robot: str, number: int, repeat: int) -> float:
-    """Controller I's compiled step on ``robot`` at a generic state (us)."""
+def law_step(robot, number: int, repeat: int) -> float:
+    """Controller I's compiled step on ``robot`` (a bundled name or a RobotModel) at a
+    generic state (us)."""
     from controller import laws, robots
     from controller._jit import compiled_for
 
-    model = robots.get(robot)
+    model = robots.get(robot) if isinstance(robot, str) else robot
     n = model.n
     params = laws.get("controller1").make_params(model, K=30.0, alpha=10.0, beta=0.5,
                                                  Gamma_d=200.0, Gamma_k=300.0)
@@ -149,9 +150,14 @@ def main(argv=None) -> int:
     for name, t in kernel_costs(number, repeat).items():
         print(f"  {name:14s} {t['generated_ns']:7.1f} {t['hand_ns']:7.1f}   "
               f"{t['generated_ns'] / t['hand_ns']:5.2f}x (target <= 1x)")
+    sys.path.insert(0, str(ROOT))
+    from tests.controller.robots.oracles import planar2r as hand
+
     two, three = law_step("planar2r", number, repeat), law_step("elbow3r", number, repeat)
+    by_hand = law_step(hand.MODEL, number, repeat)
     print(f"Controller I step: 2-DOF {two:.3f} us, 3-DOF {three:.3f} us, "
-          f"{three / two:.2f}x (target <= 2x)")
+          f"{three / two:.2f}x (target <= 2x); 2-DOF on the hand-written kernels "
+          f"{by_hand:.3f} us ({two / by_hand:.2f}x)")
     p = plant_steps(number // 4, repeat)
     gen = 0.5 * (p["generated_us"] + p["generated_again_us"])
     print(f"plant FMU step (raw fmpy, 5 ms = 5 RK4 steps): generated {gen:.2f} us "
