@@ -91,3 +91,40 @@ def test_basis_expressions_are_parsed_without_evaluation(text):
 
     with pytest.raises(BasisError):
         parse(text, {"l1": sp.Symbol("l1")})
+
+
+def test_a_token_type_unpickles_in_a_process_that_never_loaded_its_robot():
+    """numba's cache index pickles argument types by module and name."""
+    import pickle
+
+    from controller.robots.tokens import token_type
+
+    data = pickle.dumps(token_type("Robot_somewhere_0123456789abcdef"))
+    code = ("import pickle, sys; t = pickle.loads(sys.stdin.buffer.read()); "
+            "print(t.__module__, t.__name__, t(3).n)")
+    out = subprocess.run([sys.executable, "-c", code], input=data, cwd=ROOT, check=True,
+                         capture_output=True, timeout=120).stdout.decode().split()
+    assert out == ["controller.robots.tokens", "Robot_somewhere_0123456789abcdef", "3"]
+
+
+def test_a_robot_toml_naming_a_urdf_takes_its_options(tmp_path):
+    urdf = ROOT / "tests" / "controller" / "robots" / "urdfs" / "arm6.urdf"
+    path = tmp_path / "arm.toml"
+    path.write_text(f'urdf = "{urdf}"\nname = "wrist_locked"\njoints = ["j1", "j2", "j3"]\n'
+                    'tip = "tool0"\n[lock]\nj4 = 0.3\n[parameters]\nj2_y = 0.2\n')
+    chain = description.read(path)
+    assert chain.name == "wrist_locked" and chain.active == ("j1", "j2", "j3")
+    assert chain.locks == {"j4": 0.3, "j5": 0.0, "j6": 0.0}
+    assert chain.parameter("j2_y").value == 0.2 and chain.parameter("j3_z").value == 0.425
+    overridden = description.read(path, description.Options(lock={"j5": -0.5}))
+    assert overridden.locks == {"j4": 0.3, "j5": -0.5, "j6": 0.0}
+
+
+def test_a_urdf_value_for_a_parameter_it_does_not_have_is_refused(tmp_path):
+    urdf = ROOT / "tests" / "controller" / "robots" / "urdfs" / "arm6.urdf"
+    path = tmp_path / "arm.toml"
+    path.write_text(f'urdf = "{urdf}"\ntip = "tool0"\njoints = ["j1", "j2", "j3"]\n'
+                    '[parameters]\nj2_x = 0.2\n')
+    with pytest.raises(DescriptionError, match="parameters.j2_x: not a parameter of the "
+                                               "description"):
+        description.read(path)

@@ -76,3 +76,22 @@ def test_scenario_init_writes_a_scenario_that_names_the_derived_robot(derived_di
 def test_scenario_init_refuses_a_folder_that_robot_derive_did_not_write(tmp_path, capsys):
     assert main(["scenario", "init", str(tmp_path), "--law", "controller1"]) == 2
     assert "expected a folder written by robocosim robot derive" in capsys.readouterr().err
+
+
+def test_a_scenario_names_a_derived_robot_by_a_path_relative_to_its_file(derived_dir,
+                                                                         tmp_path):
+    from cosim.scenario import loads
+
+    text = ('robot = "{robot}"\nduration = 0.1\n[law]\nname = "controller1"\nK = 10.0\n'
+            'alpha = 5.0\nbeta = 0.5\nGamma_d = 0.0\nGamma_k = 0.0\n[trajectory]\n'
+            'kind = "circle"\ncenter = [0.5, 0.5]\nradius = 0.05\nomega = 1.0\n[initial]\n'
+            'q = [0.3, 0.3]\nahat_k = [0.45, 0.8, 0.7, 0.05]\n')
+    import os
+
+    rel = os.path.relpath(derived_dir, tmp_path)
+    sc = loads(text.format(robot=rel), "s.toml", tmp_path)
+    assert sc.model.name == "vertical_2r"
+    from robocosim.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match="robot: 'nowhere' is neither a bundled robot"):
+        loads(text.format(robot="nowhere"), "s.toml", tmp_path)
