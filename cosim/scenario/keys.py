@@ -16,7 +16,9 @@ NAME = Key("name", PlainName(), "the scenario's name; names the default run fold
 TOP: tuple[Key, ...] = (
     NAME,
     Key("description", Text(), "one line for the report", default=""),
-    Key("robot", Text(), "the robot model the law is written for", default="planar2r"),
+    Key("robot", Text(), "the robot model the law is written for: a bundled one (planar2r, "
+        "elbow3r) or the folder robocosim robot derive wrote (relative to this file)",
+        default="planar2r"),
     Key("duration", Number(positive=True), "length of the run; a whole number of steps", "s"),
     Key("step", Number(positive=True), "communication (sampling) period h; a whole multiple "
         "of the FMU's solver_step", "s", default=0.005),

@@ -18,7 +18,7 @@ import numpy as np
 from controller import laws, robots, trajectories
 from cosim.scenario import keys
 from cosim.scenario.model import Scenario
-from robocosim.errors import ScenarioError
+from robocosim.errors import DescriptionError, ScenarioError
 from robocosim.keys import read_all, unknown
 
 
@@ -80,10 +80,7 @@ def resolve(raw: Mapping, source: str, base_dir: Path, *, default_name: str | No
     top = read_all(raw, keys.TOP, fail)
     data: dict[str, Any] = {"name": _name(top["name"], default_name, fail),
                             "description": top["description"], "robot": top["robot"]}
-    try:
-        model = robots.get(data["robot"])
-    except KeyError as exc:
-        fail("robot", str(exc.args[0]))
+    model = _robot(data["robot"], Path(base_dir), fail)
     _timing(top, raw, data, fail)
     data["plant"] = _plant(top["plant"], fail)
     spec, params, data["law"] = _law(top["law"], model, fail)
@@ -108,6 +105,22 @@ def _name(name: str | None, default: str | None, fail) -> str:
         return keys.NAME.kind.parse(default, {})
     except ValueError as exc:
         fail("name", f"{exc} (the file name); set name = ... in the file")
+
+
+def _robot(value: str, base_dir: Path, fail) -> robots.RobotModel:
+    """A bundled robot by name, or the folder ``robocosim robot derive`` wrote (a path
+    relative to the scenario file)."""
+    if value in robots.bundled_names():
+        return robots.get(value)
+    folder = Path(value).expanduser()
+    folder = folder if folder.is_absolute() else base_dir / folder
+    if not (folder / "model.toml").is_file():
+        fail("robot", f"{value!r} is neither a bundled robot ({', '.join(robots.bundled_names())})"
+                      f" nor a folder written by robocosim robot derive (no {folder}/model.toml)")
+    try:
+        return robots.load(folder)
+    except DescriptionError as exc:
+        fail("robot", str(exc))
 
 
 def _timing(top: dict, raw: Mapping, data: dict, fail) -> None:

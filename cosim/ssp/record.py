@@ -81,7 +81,7 @@ def _law(bound: BoundSystem, roles: Roles | None) -> dict:
 def _robot(bound: BoundSystem, roles: Roles | None, plant) -> tuple[dict, dict | None]:
     """The robot model of an exported system, and its true (a_d, a_k) when the plant FMU
     declares every physical parameter (with the values this run gives them)."""
-    if roles is None or bound.system.robot not in robots.MODELS:
+    if roles is None or bound.system.robot not in robots.bundled_names():
         return {}, None
     model = robots.get(bound.system.robot)
     robot = {"model": model.name, "ak_names": model.ak_names, "ad_names": model.ad_names}

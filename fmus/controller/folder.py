@@ -170,7 +170,7 @@ def write_model_folder(spec: ControllerSpec, folder: Path | str) -> Path:
         The law or the robot has no C implementation.
     """
     folder = Path(folder)
-    library = robot_library(spec.model.name)
+    library = robot_library(spec.model)
     rows = variable_rows(spec)
     folder.mkdir(parents=True, exist_ok=True)
     for source in (*sorted(C_DIR.glob("*.[ch]")), *library.files):

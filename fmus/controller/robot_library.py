@@ -6,9 +6,10 @@ ROBOT_NP and aliases the generic names ``robot_fkine``, ``robot_jacobian``,
 ``robot_gravity`` and ``robot_parameters`` to its own functions, and the C files that define
 them. The laws (``c/``) use the generic names only.
 
-Today the one library is the hand-written stand-in for planar2r in ``robot_standin/``; this
-module is the one place to change when the libraries generated from robot descriptions
-replace it.
+The library is the one generated from the robot's description (:mod:`fmus.generate`,
+cached by content), so the controller FMU computes the operations of the numba kernels
+robocosim's own master runs. The hand-written stand-in for planar2r in ``robot_standin/``
+stays as a test oracle of that library.
 """
 
 from __future__ import annotations
@@ -34,17 +35,21 @@ class RobotLibrary:
         return (self.header, *self.sources)
 
 
-def robot_library(robot: str) -> RobotLibrary:
-    """The C library of the robot model called ``robot``.
+def robot_library(model) -> RobotLibrary:
+    """The C library of the robot model ``model`` (a :class:`~controller.robots.RobotModel`
+    loaded from a derived folder, as every bundled robot is).
 
     Raises
     ------
     BuildError
-        No C library exists for that robot.
+        The model has no derived folder to generate a library from.
     """
-    header = STANDIN_DIR / f"{robot}.h"
-    if not header.is_file():
-        known = sorted(p.stem for p in STANDIN_DIR.glob("*.h"))
-        raise BuildError(f"robot {robot!r}: no C library of its kinematics and dynamics; "
-                         f"expected one of {known}")
-    return RobotLibrary(robot, header, (STANDIN_DIR / f"{robot}.c",))
+    from controller.robots import description
+    from fmus.generate import identifier, plant_folder
+
+    if getattr(model, "folder", None) is None:
+        raise BuildError(f"robot {model.name!r}: no derived folder, so no C library of its "
+                         "kinematics and dynamics; expected a robot from a description")
+    _, plant = plant_folder(description.read(Path(model.folder) / "description.toml"))
+    ident = identifier(model.name)
+    return RobotLibrary(ident, plant / "c" / f"{ident}.h", (plant / "c" / f"{ident}.c",))

@@ -161,8 +161,12 @@ def test_the_model_folder_is_generated_the_same_each_time(tmp_path):
 
 
 def test_a_robot_without_a_c_library_is_a_build_error(tmp_path):
+    """Every robot from a description has a generated library; a model written by hand
+    (tests/controller/robots/oracles) has none."""
+    from tests.controller.robots.oracles import planar2r as hand
+
     spec = spec_of(scenarios.load("controller1"))
-    elbow = dataclasses.replace(spec, model=robots.get("elbow3r"))
-    with pytest.raises(BuildError, match=r"robot 'elbow3r': no C library of its kinematics "
-                                         r"and dynamics; expected one of \['planar2r'\]"):
-        write_model_folder(elbow, tmp_path)
+    by_hand = dataclasses.replace(spec, model=hand.MODEL)
+    with pytest.raises(BuildError, match=r"robot 'planar2r': no derived folder, so no C "
+                                         r"library of its kinematics and dynamics"):
+        write_model_folder(by_hand, tmp_path)

@@ -1,5 +1,6 @@
-"""The robot's C library that the controller FMU links gives the bits of the Python robot
-model: each function, on random states and parameters."""
+"""The hand-written stand-in library (fmus/controller/robot_standin) gives the bits of the
+hand-written Python model (tests/controller/robots/oracles): each function, on random states
+and parameters. The controller FMU links the generated library instead."""
 
 from __future__ import annotations
 
@@ -10,19 +11,18 @@ import numpy as np
 import pytest
 
 from controller import robots
-from controller.robots import planar2r
+from tests.controller.robots.oracles import planar2r
 from fmus.build import find_compiler
-from fmus.controller.robot_library import robot_library
+from fmus.controller.robot_library import STANDIN_DIR
 
 DOUBLES = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 
 
 @pytest.fixture(scope="module")
 def library(tmp_path_factory):
-    lib = robot_library("planar2r")
     out = tmp_path_factory.mktemp("robotlib") / "libplanar2r.so"
     subprocess.run([*find_compiler(), "-O2", "-shared", "-fPIC", "-ffp-contract=off",
-                    "-Wall", "-Wextra", "-Werror", *map(str, lib.sources), "-o", str(out),
+                    "-Wall", "-Wextra", "-Werror", str(STANDIN_DIR / "planar2r.c"), "-o", str(out),
                     "-lm"], check=True, capture_output=True, timeout=120)
     return ctypes.CDLL(str(out))
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import socket
 import tempfile
+import zipfile
 
 import pytest
 
@@ -29,7 +30,7 @@ REFUSALS = {
     "bomb": r"archive member 'resources/zeros.bin' declares 2147483648 bytes from \d+ "
             r"compressed \(ratio \d+\); the limit is 100 for members over 8388608 bytes: "
             r"refusing it as a zip bomb",
-    "spread": r"the archive's members declare 1090575\d+ bytes uncompressed in all; the limit "
+    "spread": r"the archive's members declare {declared} bytes uncompressed in all; the limit "
               r"is 1073741824 bytes \(1 GiB\)",
     "liar": r"archive member 'resources/liar.bin' expands beyond its declared size of 1048576 "
             r"bytes; refusing it",
@@ -37,9 +38,17 @@ REFUSALS = {
 }
 
 
+def refusal(name: str, hostile_fmus) -> str:
+    """The expected message of ``name``, with the archive's own declared total filled in."""
+    with zipfile.ZipFile(hostile_fmus[name]) as archive:
+        declared = sum(i.file_size for i in archive.infolist())
+    return REFUSALS[name].replace("{declared}", str(declared))
+
+
 @pytest.mark.parametrize("name", sorted(REFUSALS))
 def test_a_hostile_fmu_is_refused_when_its_description_is_read(name, hostile_fmus):
-    with pytest.raises(FmuOpenError, match=rf"^{name}.fmu: {REFUSALS[name]}") as caught:
+    with pytest.raises(FmuOpenError, match=rf"^{name}.fmu: {refusal(name, hostile_fmus)}") \
+            as caught:
         fmu.read_info(hostile_fmus[name])
     assert "\n" not in str(caught.value) and SECRET not in str(caught.value)
 
@@ -71,7 +80,7 @@ def test_extraction_refuses_the_archive_and_leaves_nothing(name, hostile_fmus, b
     scratch = tmp_path / "scratch"
     scratch.mkdir()
     monkeypatch.setattr(tempfile, "tempdir", str(scratch))
-    with pytest.raises(FmuOpenError, match=REFUSALS[name]):
+    with pytest.raises(FmuOpenError, match=refusal(name, hostile_fmus)):
         extract(type(info)(**{**info.__dict__, "path": swapped}))
     assert list(scratch.iterdir()) == []
 
