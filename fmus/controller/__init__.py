@@ -3,8 +3,8 @@
 - ``c/``: the six laws, the joint references, Remark 4's projection, LU with partial
   pivoting and the trajectories, in C, operation by operation as :mod:`controller.laws`;
   ``model.c`` binds them to the shared FMI glue as a sampled system (``DISCRETE_STEP``).
-- ``robot_standin/``: the planar2r robot library, by hand, until the generated ones replace
-  it (:mod:`fmus.controller.robot_library`).
+- :mod:`fmus.controller.robot_library`: which robot C library it links (the one generated
+  from the robot's description).
 - :mod:`fmus.controller.table`: the variable table from a law's parameters.
 - :mod:`fmus.controller.folder`: the model folder generated per export.
 - :func:`build_controller`: that folder compiled into ``<out_dir>/controller.fmu``.

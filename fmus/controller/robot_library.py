@@ -8,8 +8,8 @@ them. The laws (``c/``) use the generic names only.
 
 The library is the one generated from the robot's description (:mod:`fmus.generate`,
 cached by content), so the controller FMU computes the operations of the numba kernels
-robocosim's own master runs. The hand-written stand-in for planar2r in ``robot_standin/``
-stays as a test oracle of that library.
+robocosim's own master runs. A hand-written planar2r library is kept as a test oracle of it
+(tests/fmus/oracles/planar2r_c).
 """
 
 from __future__ import annotations
@@ -18,9 +18,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from robocosim.errors import BuildError
-
-STANDIN_DIR = Path(__file__).resolve().parent / "robot_standin"
-
 
 @dataclass(frozen=True)
 class RobotLibrary:

@@ -1,4 +1,4 @@
-"""The hand-written stand-in library (fmus/controller/robot_standin) gives the bits of the
+"""The hand-written planar2r library (tests/fmus/oracles/planar2r_c) gives the bits of the
 hand-written Python model (tests/controller/robots/oracles): each function, on random states
 and parameters. The controller FMU links the generated library instead."""
 
@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import ctypes
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,8 +14,8 @@ import pytest
 from controller import robots
 from tests.controller.robots.oracles import planar2r
 from fmus.build import find_compiler
-from fmus.controller.robot_library import STANDIN_DIR
 
+STANDIN_DIR = Path(__file__).resolve().parent / "oracles" / "planar2r_c"
 DOUBLES = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 
 
