@@ -8,7 +8,6 @@ extraction folders.
 
 from __future__ import annotations
 
-import hashlib
 import os
 import zipfile
 from dataclasses import dataclass, field
@@ -18,6 +17,7 @@ from fmpy import platform, platform_tuple, read_model_description
 
 from cosim.fmu import scratch, xmlsafe, zipsafe
 from cosim.fmu.zipsafe import unsafe_member  # noqa: F401 - the archive checks, for SSP files
+from fmus.registry import sha256_file as sha256_of
 from robocosim.errors import FmuOpenError as FmuError
 
 
@@ -97,14 +97,6 @@ class FmuInfo:
         suffix = (".dylib" if "darwin" in folder else
                   ".dll" if folder.startswith("win") or "windows" in folder else ".so")
         return f"binaries/{folder}/{self.identifier(interface)}{suffix}"
-
-
-def sha256_of(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
 
 
 def read_info(path: str | os.PathLike) -> FmuInfo:
