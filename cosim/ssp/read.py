@@ -10,15 +10,13 @@ is an :class:`~robocosim.errors.SspError` naming it.
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 import zipfile
 from pathlib import Path, PurePosixPath
 
 from defusedxml import ElementTree as SafeET
 from defusedxml.common import DefusedXmlException
 
-from cosim.fmu import zipsafe
+from cosim.fmu import scratch, zipsafe
 from cosim.fmu.archive import unsafe_member
 from cosim.ssp.model import (KINDS, OSP, OSP_TYPE, ROBOCOSIM, ROBOCOSIM_TYPE, SSC, SSD,
                              SSD_NAME, SSV, TYPES, Component, Connection, Connector, Parameter,
@@ -42,7 +40,7 @@ class SspArchive:
         return self.folder / PurePosixPath(source)
 
     def close(self) -> None:
-        shutil.rmtree(self.folder, ignore_errors=True)
+        scratch.remove(self.folder)
 
     def __enter__(self):
         return self
@@ -72,11 +70,11 @@ def _extract(path: Path) -> tuple[Path, tuple[str, ...]]:
             zipsafe.check_members(archive, path.name)
         except FmuOpenError as exc:
             raise SspError(str(exc)) from None
-        folder = Path(tempfile.mkdtemp(prefix="robocosim-ssp-"))
+        folder = scratch.new_folder(f"ssp_{path.stem}")   # owned, like an FMU's
         try:
             archive.extractall(folder)
         except (zipfile.BadZipFile, OSError, EOFError) as exc:
-            shutil.rmtree(folder, ignore_errors=True)
+            scratch.remove(folder)
             raise SspError(f"{path}: cannot extract ({exc})") from None
         return folder, tuple(m.filename for m in archive.infolist() if not m.is_dir())
 
@@ -255,6 +253,6 @@ def open_ssp(path: str | Path) -> SspArchive:
                         _components(node, folder), _connections(node), _units(root),
                         node.get("description") or "", start, stop, step, **_origin(root))
     except BaseException:
-        shutil.rmtree(folder, ignore_errors=True)
+        scratch.remove(folder)
         raise
     return SspArchive(path, folder, system, members)
