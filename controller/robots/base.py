@@ -131,6 +131,9 @@ class RobotModel:
         physical parameters (missing keys take their defaults).
     folder : str, optional
         The derived folder the model was loaded from (``model.toml``, ``kernels.py``, ...).
+    joint_kinds : tuple of str, optional
+        "revolute" (continuous joints included) or "prismatic" for each joint; empty means
+        all revolute. A prismatic joint's q is in m, its qd in m/s, its tau in N.
     """
 
     name: str
@@ -144,6 +147,10 @@ class RobotModel:
         repr=False
     )
     folder: str | None = None
+    joint_kinds: tuple[str, ...] = ()
+
+    def joint_kind(self, i: int) -> str:
+        return self.joint_kinds[i] if self.joint_kinds else "revolute"
 
     @property
     def n(self) -> int:

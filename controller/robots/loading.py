@@ -75,6 +75,8 @@ def load(folder: Path | str) -> RobotModel:
         task_names=tuple(table["task"]),
         ak_names=tuple(e["name"] for e in table["a_k"]),
         ad_names=tuple(e["name"] for e in table["a_d"]),
-        physical_defaults=defaults, parameters=parameters, folder=str(folder))
+        physical_defaults=defaults, parameters=parameters, folder=str(folder),
+        joint_kinds=tuple("prismatic" if j["type"] == "prismatic" else "revolute"
+                          for j in table["joints"]))
     _LOADED[token] = model
     return model

@@ -133,7 +133,7 @@ def _variables(info, ports: portmaps.PortMap, interface: str, rows: list[Row]) -
             rows.append(Row(f"variables {where}", PASS, f"{', '.join(names)}: {role}"))
 
 
-def _unit_detail(info, port: portmaps.Port, signal: str, names=None) -> str:
+def _unit_detail(info, port: portmaps.Port, si: str, names=None) -> str:
     var = info.variables[(names or port.variables)[0]]
     unit = info.units.get(var.unit) if var.unit else None
     if var.unit is None:
@@ -141,7 +141,7 @@ def _unit_detail(info, port: portmaps.Port, signal: str, names=None) -> str:
     if unit is None:
         return f"{var.unit!r} (no unit definition to check the scale against)"
     offset = f", offset {port.offset.tolist()}" if port.offset.any() else ""
-    return (f"{var.unit!r} = {unit.factor:.10g} {portmaps.SI_UNITS[signal]} = the map's "
+    return (f"{var.unit!r} = {unit.factor:.10g} {si} = the map's "
             f"scale{offset}")
 
 
@@ -156,14 +156,15 @@ def _units(info, ports: portmaps.PortMap, rows: list[Row]) -> None:
                             "make the map's unit and scale those the FMU declares (SI = scale "
                             "* FMU value + offset)"))
         else:
-            rows.append(Row(f"units {signal}", PASS, _unit_detail(info, port, signal)))
+            rows.append(Row(f"units {signal}", PASS,
+                            _unit_detail(info, port, ports.si_unit(signal, 0))))
     for signal, names in ports.start.items():
         if any(v not in info.variables for v in names):
             rows.append(Row(f"units start.{signal}", SKIP, "not checked: a variable is "
                                                            "missing"))
             continue
         problems = fit.unit_problems(ports, info, signal, f"start.{signal}")
-        detail = _unit_detail(info, ports.signals[signal], signal, names)
+        detail = _unit_detail(info, ports.signals[signal], ports.si_unit(signal, 0), names)
         rows.append(Row(f"units start.{signal}", FAIL, "; ".join(problems),
                         f"[start] {signal} parameters take the values, unit and scale of "
                         f"signals.{signal}: map parameters the FMU declares in that unit")

@@ -50,21 +50,30 @@ INCOMPLETE = {"status": "incomplete",
               "message": "the run did not finish: it is still running or was killed"}
 
 
+#: Units of the joint columns by joint kind: q, qd (and s), tau, qd_cmd.
+JOINT_UNITS = {"revolute": ("rad", "rad/s", "N.m", "rad/s"),
+               "prismatic": ("m", "m/s", "N", "m/s")}
+
+
 def columns(scenario: Scenario) -> dict[str, str]:
     """Time-series columns and their units, in record order (:func:`cosim.master.cycle.layout`)."""
     m, torque = scenario.model, scenario.law.command == "torque"
     idx = range(1, m.n + 1)
+    joint = [JOINT_UNITS[m.joint_kind(i - 1)] for i in idx]
     cols = {"step": "1", "t": "s"}
-    for sig, unit in (("q", "rad"), ("qd", "rad/s"), ("x", "m"), ("xd", "m/s"),
-                      ("x_d", "m"), ("xd_d", "m/s"), ("xdd_d", "m/s2")):
+    cols.update({f"q{i}": joint[i - 1][0] for i in idx})
+    cols.update({f"qd{i}": joint[i - 1][1] for i in idx})
+    for sig, unit in (("x", "m"), ("xd", "m/s"), ("x_d", "m"), ("xd_d", "m/s"),
+                      ("xdd_d", "m/s2")):
         cols.update({f"{sig}{i}": unit for i in idx})
-    cols.update({f"tau{i}" if torque else f"qd_cmd{i}": "N.m" if torque else "rad/s"
+    cols.update({f"tau{i}" if torque else f"qd_cmd{i}": joint[i - 1][2 if torque else 3]
                  for i in idx})
     if scenario.law.adapts_dynamics:
         cols.update({f"ahat_d{i}": "model" for i in range(1, m.n_ad + 1)})
     cols.update({f"ahat_k{i}": "m" for i in range(1, m.n_ak + 1)})
-    for sig, unit in (("dx", "m"), ("dxd", "m/s"), ("s", "rad/s")):
+    for sig, unit in (("dx", "m"), ("dxd", "m/s")):
         cols.update({f"{sig}{i}": unit for i in idx})
+    cols.update({f"s{i}": joint[i - 1][1] for i in idx})
     cols.update({"det_J_hat": "m2", "projected": "1", "status": "1"})
     return cols
 

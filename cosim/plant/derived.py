@@ -36,11 +36,12 @@ def fmu_path(folder: Path | str, fmi_version: str = "2.0") -> Path:
 
 
 def portmap_text(table: dict) -> str:
-    """The port map of a derived plant: its variables are SI, so no scale or offset."""
+    """The port map of a derived plant: its variables are SI, so no scale or offset; each
+    joint's kind says its units (a single unit per signal when all joints are alike)."""
     joints = table["joints"]
     n = len(joints)
-    kinds = {"prismatic" if j["type"] == "prismatic" else "revolute" for j in joints}
-    units = _UNITS[kinds.pop()] if len(kinds) == 1 else None
+    kinds = ["prismatic" if j["type"] == "prismatic" else "revolute" for j in joints]
+    units = _UNITS[kinds[0]] if len(set(kinds)) == 1 else None
     signals = {}
     for k, (signal, prefix, suffix) in enumerate((("tau", "tau", ""), ("qd_cmd", "qd", "_cmd"),
                                                   ("q", "q", ""), ("qd", "qd", ""))):
@@ -51,6 +52,7 @@ def portmap_text(table: dict) -> str:
     signals["xd"] = {"variables": [f"xd{i + 1}" for i in range(n)], "unit": "m/s"}
     data = {
         "description": f"The plant of the derived robot {table['name']} (SI units)",
+        **({"joints": kinds} if "prismatic" in kinds else {}),
         "signals": signals,
         "start": {"q": [f"q{i + 1}_start" for i in range(n)],
                   "qd": [f"qd{i + 1}_start" for i in range(n)]},

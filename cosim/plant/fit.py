@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from cosim.plant.portmap import INPUTS, OUTPUTS, SI_UNITS, PortMap
+from cosim.plant.portmap import INPUTS, OUTPUTS, PortMap
 from robocosim.errors import PortMapError
 
-#: Each signal's SI unit as exponents of the SI base units (FMI BaseUnit), radians aside.
-SI_DIMENSIONS = {"tau": {"kg": 1, "m": 2, "s": -2}, "qd_cmd": {"s": -1}, "q": {},
-                 "qd": {"s": -1}, "x": {"m": 1}, "xd": {"m": 1, "s": -1}}
+#: Each SI unit of a signal as exponents of the SI base units (FMI BaseUnit), radians aside.
+SI_DIMENSIONS = {"N.m": {"kg": 1, "m": 2, "s": -2}, "N": {"kg": 1, "m": 1, "s": -2},
+                 "rad/s": {"s": -1}, "rad": {}, "m": {"m": 1}, "m/s": {"m": 1, "s": -1}}
 #: Allowed (causalities, variabilities) of what a port map names.
 ROLES = {"input": (("input",), ("continuous", "discrete")),
          "output": (("output", "local"), ("continuous", "discrete")),
@@ -119,14 +119,17 @@ def unit_problems(portmap: PortMap, info, signal: str, group: str | None = None)
         if unit is None:
             continue
         dims = {k: v for k, v in unit.exponents.items() if k != "rad"}
-        if dims != SI_DIMENSIONS[signal]:
+        si = portmap.si_unit(signal, i)
+        if dims != SI_DIMENSIONS[si]:
+            joint = (f" (joint {i + 1} is {portmap.joint_kind(i)}: the port map's joints key)"
+                     if signal not in ("x", "xd") else "")
             problems.append(f"{where}: {name!r} is in {unit.name!r}, which {info.name} defines "
-                            f"as {unit.exponents or 'dimensionless'}; {signal} needs "
-                            f"{SI_UNITS[signal]}")
+                            f"as {unit.exponents or 'dimensionless'}; {signal} needs {si}"
+                            f"{joint}")
         elif not np.isclose(port.scale[i], unit.factor, rtol=1e-9, atol=0.0):
             problems.append(f"{where}.scale: {float(port.scale[i])!r} for {name!r}, but "
                             f"{info.name} defines {unit.name!r} as {unit.factor!r} "
-                            f"{SI_UNITS[signal]}; expected scale = {unit.factor!r}")
+                            f"{si}; expected scale = {unit.factor!r}")
     return problems
 
 

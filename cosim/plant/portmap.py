@@ -45,6 +45,9 @@ from robocosim.tomlio import load_toml
 INPUTS = ("tau", "qd_cmd")
 OUTPUTS = ("q", "qd", "x", "xd")
 SI_UNITS = {"tau": "N.m", "qd_cmd": "rad/s", "q": "rad", "qd": "rad/s", "x": "m", "xd": "m/s"}
+JOINT_KINDS = ("revolute", "prismatic")
+#: The SI units of the joint signals of a prismatic joint (a revolute one's: SI_UNITS).
+PRISMATIC_UNITS = {"tau": "N", "qd_cmd": "m/s", "q": "m", "qd": "m/s"}
 BUNDLED = Path(__file__).resolve().parent / "portmaps" / "planar2r.toml"
 
 
@@ -87,6 +90,16 @@ class PortMap:
     modes: Mapping[str, Mapping[str, object]] = field(default_factory=dict)
     description: str = ""
     parameter_units: Mapping[str, ParameterUnit] = field(default_factory=dict)
+    joints: tuple[str, ...] | None = None          # None: every joint revolute
+
+    def joint_kind(self, i: int) -> str:
+        return self.joints[i] if self.joints else "revolute"
+
+    def si_unit(self, signal: str, i: int) -> str:
+        """The SI unit of variable ``i`` of ``signal`` (joint signals: by the joint's kind)."""
+        if signal in PRISMATIC_UNITS and self.joint_kind(i) == "prismatic":
+            return PRISMATIC_UNITS[signal]
+        return SI_UNITS[signal]
 
     def parameters_for(self, command: str) -> dict[str, object]:
         """The fixed overrides plus those of ``command``'s mode ("torque"/"velocity")."""
@@ -160,6 +173,20 @@ class Names(Kind):
         return tuple(value)
 
 
+@dataclass(frozen=True)
+class Kinds(Kind):
+    """A list of joint kinds, "revolute" or "prismatic"."""
+
+    def describe(self, ctx=None) -> str:
+        return 'a list of "revolute" or "prismatic", one per joint'
+
+    def parse(self, value, ctx):
+        if (not isinstance(value, list) or not value
+                or not all(v in JOINT_KINDS for v in value)):
+            raise self.expected(value)
+        return tuple(value)
+
+
 #: Top-level keys of a port map file.
 TOP = (
     Key("description", Text(), "one line for the reports", default=""),
@@ -171,6 +198,9 @@ TOP = (
         "always needs", default={}),
     Key("modes", Table("[modes.torque], [modes.velocity]"), "FMU parameter overrides for the "
         "laws of one command kind (e.g. a drive's mode switch)", default={}),
+    Key("joints", Kinds(), "the kind of each joint, in order: its torque, angle and velocity "
+        "signals are in N.m, rad, rad/s for a revolute joint and N, m, m/s for a prismatic one",
+        default=None, default_text="all revolute"),
     Key("parameter_units", Table("[parameter_units.NAME] tables"), "how a scenario's SI "
         "value of an FMU parameter declared in other units is converted (plant.parameters are "
         "SI; [parameters] and [modes] are in the FMU's units)", default={}),
@@ -254,10 +284,14 @@ def parse(data: Mapping, source: str) -> PortMap:
         fail("signals", f"signals have different sizes {sizes}; every signal has one "
                         f"variable per joint (= per task coordinate)")
     start = read_all(top["start"], START, fail, "start.", {"n": sizes["q"]})
+    if top["joints"] is not None and len(top["joints"]) != sizes["q"]:
+        fail("joints", f"expected {sizes['q']} joint kinds (one per variable of the signals), "
+                       f"got {len(top['joints'])}")
     _named_once(signals, {k: v for k, v in start.items() if v is not None}, fail)
     return PortMap(source, signals, {k: v for k, v in start.items() if v is not None},
                    dict(top["parameters"]), {k: dict(v) for k, v in modes.items()},
-                   top["description"], _parameter_units(top["parameter_units"], fail))
+                   top["description"], _parameter_units(top["parameter_units"], fail),
+                   top["joints"])
 
 
 def _named_once(signals: Mapping[str, Port], start: Mapping[str, tuple], fail) -> None:

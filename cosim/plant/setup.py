@@ -51,6 +51,17 @@ def _start_value(info, name: str, overrides: dict):
     return None if var is None else var.start
 
 
+def check_joint_kinds(ports: portmaps.PortMap, model) -> None:
+    """The map's joint kinds (its ``joints`` key) must be the robot model's: they fix the
+    units of each joint's signals."""
+    kinds = [ports.joint_kind(i) for i in range(model.n)]
+    model_kinds = [model.joint_kind(i) for i in range(model.n)]
+    if kinds != model_kinds:
+        raise PortMapError(f"{ports.source}: joints: the map's joints are {kinds}, the robot "
+                           f"model {model.name}'s are {model_kinds}; expected the same kinds "
+                           f"(they fix each joint's units)")
+
+
 def check_binary(info, interface: str) -> None:
     """The archive must hold a binary of ``interface`` for this platform (not loaded here)."""
     expected = info.binary(interface)
@@ -101,6 +112,7 @@ def prepare(scenario: Scenario) -> PlantSetup:
     if n != scenario.model.n:
         raise PortMapError(f"{ports.source}: maps {n} joints; the robot model "
                            f"{scenario.model.name} has {scenario.model.n}")
+    check_joint_kinds(ports, scenario.model)
     own = scenario.plant["parameters"]
     parameters = {**ports.parameters_for(command), **own,
                   **ports.start_parameters(scenario.q0, scenario.qd0)}

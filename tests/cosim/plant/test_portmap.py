@@ -57,3 +57,22 @@ def edited(path: list[str], value) -> dict:
 def test_bad_port_map_names_the_key(path, value, match):
     with pytest.raises(PortMapError, match=r"^edited.toml: " + match):
         portmap.parse(edited(path, value), "edited.toml")
+
+
+@pytest.mark.parametrize("joints, match", [
+    (["revolute"], r"joints: expected 2 joint kinds \(one per variable of the signals\), got 1"),
+    (["revolute", "sliding"], r'joints: expected a list of "revolute" or "prismatic"'),
+    ("prismatic", r'joints: expected a list of "revolute" or "prismatic"'),
+])
+def test_bad_joint_kinds_are_named(joints, match):
+    with pytest.raises(PortMapError, match=r"^edited.toml: " + match):
+        portmap.parse(edited(["joints"], joints), "edited.toml")
+
+
+def test_joint_kinds_give_each_joint_its_si_units():
+    ports = portmap.parse(edited(["joints"], ["revolute", "prismatic"]), "edited.toml")
+    assert [ports.si_unit("q", i) for i in range(2)] == ["rad", "m"]
+    assert [ports.si_unit("tau", i) for i in range(2)] == ["N.m", "N"]
+    assert [ports.si_unit("qd_cmd", i) for i in range(2)] == ["rad/s", "m/s"]
+    assert [ports.si_unit("x", i) for i in range(2)] == ["m", "m"]
+    assert portmap.parse(bundled(), "bundled").si_unit("q", 1) == "rad"

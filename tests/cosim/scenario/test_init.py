@@ -1,9 +1,9 @@
 """scenario init on every example robot: Controller I converges on its generated scenario.
 
 Example robots: the bundled planar2r and elbow3r and the test arms of
-tests/controller/robots/urdfs, except rp_arm (a prismatic joint: its plant's N and m do not
-pass the port map's N.m and rad checks). Converged: the run ends ok and the largest task
-error over the error window (the last 40 % of 10 s) is below a third of the initial one.
+tests/controller/robots/urdfs, rp_arm's prismatic joint included. Converged: the run ends ok
+and the largest task error over the error window (the last 40 % of 10 s) is below a third of
+the initial one.
 """
 
 from __future__ import annotations
@@ -19,8 +19,7 @@ from cosim.plant.derived import export
 from cosim.scenario import load
 from tests.controller.robots.arms import CASES, URDFS
 
-ROBOTS = {**{name: (URDFS / urdf, opts) for name, (urdf, opts) in CASES.items()
-             if name != "rp_arm"},
+ROBOTS = {**{name: (URDFS / urdf, opts) for name, (urdf, opts) in CASES.items()},
           **{name: (DESCRIPTIONS / f"{name}.toml", None) for name in ("planar2r", "elbow3r")}}
 
 
