@@ -1,5 +1,6 @@
 """Fixtures of the vendor-FMU tests: test FMUs built from tests/cosim/models once per session,
-crafted broken archives, and the hostile corpus of tests/cosim/fmu/hostile.py.
+crafted broken archives, the hostile corpus of tests/cosim/fmu/hostile.py, and a temporary
+folder of a test's own for extraction folders (``tmp``).
 
 Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s, StatefulArm,
 SleepAt05s, SpinAt05s, StallThenCrash) are the bundled plant with another config.h or
@@ -11,6 +12,7 @@ folder. Their C sources reach the plant's own files through the build's ``-I fmu
 from __future__ import annotations
 
 import shutil
+import tempfile
 import zipfile
 from pathlib import Path
 
@@ -77,3 +79,13 @@ def hostile_fmus(bundled_fmus, tmp_path_factory) -> dict[str, Path]:
     """The hostile corpus (:func:`tests.cosim.fmu.hostile.corpus`) made from the bundled
     FMI 2.0 plant."""
     return hostile.corpus(Path(bundled_fmus["2.0"]), tmp_path_factory.mktemp("hostile-fmus"))
+
+
+@pytest.fixture
+def tmp(tmp_path, monkeypatch):
+    """A temporary folder of its own for this process and every process it starts."""
+    folder = tmp_path / "tmp"
+    folder.mkdir()
+    monkeypatch.setenv("TMPDIR", str(folder))
+    monkeypatch.setattr(tempfile, "tempdir", str(folder))
+    return folder

@@ -11,7 +11,7 @@ from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from controller import laws, robots
+from controller import laws
 from cosim import scenario as scenarios
 from cosim.api import PAPER_SCENARIOS
 from robocosim.errors import BuildError

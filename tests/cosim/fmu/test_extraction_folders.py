@@ -8,27 +8,16 @@ import os
 import signal
 import subprocess
 import sys
-import tempfile
 
 import pytest
 
-from cosim import api, fmu
+from cosim import fmu
 from cosim.cli import main
 from cosim.doctor import Options, diagnose
 from cosim.fmu import scratch
 from cosim.fmu.archive import extract
 
 SHORT = ["--set", "duration=1.0", "--set", "error_window=[0.5, 1.0]", "--quiet"]
-
-
-@pytest.fixture
-def tmp(tmp_path, monkeypatch):
-    """A temporary folder of its own for this process and every process it starts."""
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setenv("TMPDIR", str(folder))
-    monkeypatch.setattr(tempfile, "tempdir", str(folder))
-    return folder
 
 
 def leftovers(folder):
