@@ -68,12 +68,12 @@ class Worker:
         self.log = MessageLog(sink=_Forward(conn))
 
     def open(self, spec: dict):
-        from cosim.fmu import open_plant
+        from cosim.fmu.interfaces import open_in_process
 
         self.close()
-        self.plant = open_plant(spec["info"], spec["inputs"], spec["outputs"],
-                                spec["parameters"], start_time=spec["start_time"],
-                                log=self.log, interface=spec["interface"])
+        self.plant = open_in_process(spec["info"], spec["inputs"], spec["outputs"],
+                                     spec["parameters"], start_time=spec["start_time"],
+                                     log=self.log, interface=spec["interface"])
         return len(self.plant.u), len(self.plant.y)
 
     def restart(self, start_time: float):
