@@ -30,6 +30,7 @@ class Member:
     crc: int
     size: int            # the declared uncompressed size
     method: int = zipfile.ZIP_DEFLATED
+    comment: bytes = b""  # in its central directory entry only
 
 
 def deflated(name: str, content: bytes) -> Member:
@@ -56,8 +57,8 @@ def write_zip(target: Path, members: list[Member]) -> Path:
     for m in members:
         name = m.name.encode()
         fields = (20, 0, m.method, 0, 0x21, m.crc, len(m.data), m.size, len(name))
-        central += struct.pack("<4s6H3L5H2L", b"PK\x01\x02", 20, *fields, 0, 0, 0, 0, 0,
-                               len(body)) + name
+        central += struct.pack("<4s6H3L5H2L", b"PK\x01\x02", 20, *fields, 0, len(m.comment),
+                               0, 0, 0, len(body)) + name + m.comment
         body += struct.pack("<4s5H3L2H", b"PK\x03\x04", *fields, 0) + name + m.data
     end = struct.pack("<4s4H2LH", b"PK\x05\x06", 0, 0, len(members), len(members),
                       len(central), len(body), 0)
