@@ -1,12 +1,13 @@
 """Bad descriptions: each case is one DescriptionError whose one-line message names the
-element (joint, link, key) and says what was expected."""
+element (joint, link, key) and says what was expected. A file at its size limit reads; one
+byte over is refused."""
 
 from __future__ import annotations
 
 import pytest
 
 from controller.robots import description
-from controller.robots.description import Options
+from controller.robots.description import Options, urdf
 from robocosim.errors import DescriptionError
 
 INERTIAL = ('<inertial><origin xyz="0.2 0 0"/><mass value="{mass}"/>'
@@ -136,4 +137,66 @@ def test_inline_chain_names_an_unknown_parameter(tmp_path):
     path.write_text('[[joint]]\nname = "j"\ntype = "revolute"\nparent = "b"\nchild = "l"\n'
                     'origin = ["len", 0, 0]\n[[link]]\nname = "b"\n[[link]]\nname = "l"\n')
     with pytest.raises(DescriptionError, match="joint j origin x: parameter 'len' is not in"):
+        description.read(path)
+
+
+def padded(text: str, size: int, padding: tuple[str, str, str]) -> bytes:
+    """``text`` padded to ``size`` bytes: ``padding`` is (opening, filler, closing)."""
+    opening, filler, closing = padding
+    room = size - len(text.encode()) - len(opening) - len(closing)
+    data = (text + opening + filler * room + closing).encode()
+    assert len(data) == size
+    return data
+
+
+#: White space after the root element (the fastest for the XML parser); a TOML comment.
+XML_PADDING, TOML_PADDING = ("", " ", ""), ("\n# ", "x", "\n")
+OVER = pytest.mark.parametrize("past", [0, 1], ids=["at the limit", "one byte over"])
+
+
+@OVER
+def test_a_urdf_of_the_size_limit_reads_and_one_byte_over_is_refused(past, tmp_path):
+    assert urdf.MAX_BYTES == 16 * 1024 * 1024
+    path = tmp_path / "arm.urdf"
+    path.write_bytes(padded(two_link_arm(), urdf.MAX_BYTES + past, XML_PADDING))
+    if past:
+        with pytest.raises(DescriptionError, match=rf"arm.urdf: file: {urdf.MAX_BYTES + 1} "
+                                                   rf"bytes; expected at most {urdf.MAX_BYTES}"):
+            description.read(path)
+    else:
+        assert description.read(path).active == ("j1", "j2")
+
+
+@OVER
+def test_the_urdf_size_limit_holds_for_a_urdf_named_by_a_robot_toml(past, tmp_path):
+    (tmp_path / "arm.urdf").write_bytes(padded(two_link_arm(), urdf.MAX_BYTES + past,
+                                               XML_PADDING))
+    path = tmp_path / "robot.toml"
+    path.write_text('urdf = "arm.urdf"\ntip = "tip"\n')
+    if past:
+        with pytest.raises(DescriptionError, match=rf"arm.urdf: file: {urdf.MAX_BYTES + 1} "
+                                                   rf"bytes; expected at most {urdf.MAX_BYTES}"):
+            description.read(path)
+    else:
+        assert description.read(path).tip == "tip"
+
+
+def test_a_robot_toml_of_the_urdfs_size_limit_reads(tmp_path):
+    (tmp_path / "arm.urdf").write_text(two_link_arm())
+    path = tmp_path / "robot.toml"
+    path.write_bytes(padded('urdf = "arm.urdf"\ntip = "tip"\n', urdf.MAX_BYTES, TOML_PADDING))
+    assert description.read(path).active == ("j1", "j2")
+
+
+@pytest.mark.xfail(strict=True, reason="a robot TOML has no size limit yet: robot_toml.load "
+                                       "reads and parses the whole file (robocosim.tomlio."
+                                       "load_toml); the URDF's limit (urdf.MAX_BYTES) is "
+                                       "expected to hold for it too")
+def test_a_robot_toml_one_byte_over_the_size_limit_is_refused(tmp_path):
+    (tmp_path / "arm.urdf").write_text(two_link_arm())
+    path = tmp_path / "robot.toml"
+    path.write_bytes(padded('urdf = "arm.urdf"\ntip = "tip"\n', urdf.MAX_BYTES + 1,
+                            TOML_PADDING))
+    with pytest.raises(DescriptionError, match=rf"robot.toml: file: {urdf.MAX_BYTES + 1} "
+                                               rf"bytes; expected at most {urdf.MAX_BYTES}"):
         description.read(path)
