@@ -21,6 +21,10 @@ from tests.fmus.controller_harness import Controller, spec_of
 
 #: The paper's initial state: q0 (pi/12, pi/3) at rest and the tool tip it gives.
 Y0 = np.r_[np.pi / 12, np.pi / 3, 0.0, 0.0, 2.0353792651, 3.9949710561, 0.0, 0.0]
+#: The arm moving through q0 (qd = (0.4, -0.3) rad/s, xd = J(q0) qd): with qd != 0 and
+#: qr_d != qd, every argument of Y_d(q, qd, qr_d, qr_dd) changes the command.
+MOVING = np.r_[np.pi / 12, np.pi / 3, 0.4, -0.3, 2.0353792651, 3.9949710561, -0.5547885335,
+               0.7830934228]
 
 
 def law_step(sc, theta, y, t):
@@ -68,14 +72,15 @@ def test_the_command_read_after_the_inputs_is_u_k_and_doStep_advances_the_estima
     built = controller_builds.get("controller1", version)
     sc = built.scenario
     ctrl = Controller(built).initialize()
-    want = law_step(sc, sc.theta0, Y0, 0.0)
+    want = law_step(sc, sc.theta0, MOVING, 0.0)
+    assert np.all(want.diagnostics.s != 0.0)  # s = qd - qr_d: qr_d differs from qd
     np.testing.assert_array_equal(ctrl.estimates(), sc.theta0)
-    ctrl.set_y(Y0)
+    ctrl.set_y(MOVING)
     np.testing.assert_array_equal(ctrl.command(), want.command)
-    moved = Y0 + np.r_[0.01, -0.02, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0]
+    moved = MOVING + np.r_[0.01, -0.02, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0]
     ctrl.set_y(moved)  # no step in between: the command follows the inputs at once
     np.testing.assert_array_equal(ctrl.command(), law_step(sc, sc.theta0, moved, 0.0).command)
-    ctrl.set_y(Y0)
+    ctrl.set_y(MOVING)
     np.testing.assert_array_equal(ctrl.estimates(), sc.theta0)  # not advanced by reading
     ctrl.step(0.0, sc.step)
     np.testing.assert_array_equal(ctrl.estimates(), want.state.pack())
@@ -86,13 +91,14 @@ def test_a_step_of_two_periods_runs_two_law_steps_with_the_inputs_held(controlle
     built = controller_builds.get("estimated_inertia", "2.0")
     sc = built.scenario
     ctrl = Controller(built, start_time=1.0).initialize()
-    ctrl.set_y(Y0)
+    ctrl.set_y(MOVING)
     ctrl.step(1.0, 2 * sc.step)
-    first = law_step(sc, sc.theta0, Y0, 1.0)
-    second = law_step(sc, first.state.pack(), Y0, 1.0 + sc.step)
+    first = law_step(sc, sc.theta0, MOVING, 1.0)
+    assert np.all(first.diagnostics.s != 0.0)  # s = qd - qr_d: qr_d differs from qd
+    second = law_step(sc, first.state.pack(), MOVING, 1.0 + sc.step)
     np.testing.assert_array_equal(ctrl.estimates(), second.state.pack())
     np.testing.assert_array_equal(ctrl.command(), law_step(
-        sc, second.state.pack(), Y0, 1.0 + 2 * sc.step).command)
+        sc, second.state.pack(), MOVING, 1.0 + 2 * sc.step).command)
     ctrl.free()
 
 
