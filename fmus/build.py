@@ -1,11 +1,21 @@
 """Compile FMUs from C models laid out as in modelica/Reference-FMUs.
 
 A model is a folder with ``config.h``, ``model.c`` (and any other ``*.c``),
-``variables.toml`` and optionally ``readme.md``. :func:`build_fmu` compiles it with the
+``variables.toml`` and optionally ``readme.md``. :func:`build_fmu` stages its C files with the
 shared glue in ``fmus/common`` (files named ``fmi2*.c`` only for FMI 2.0, ``fmi3*.c`` only
-for FMI 3.0, the rest always) against the FMI headers that fmpy ships, and zips the binary,
-modelDescription.xml and the readme into ``<out_dir>/<model identifier>.fmu``. Nothing here
-depends on which model it builds.
+for FMI 3.0, the rest always) and the generated ``modelDescription.h`` into one folder
+(:mod:`fmus.sources`), compiles that folder against the FMI headers that fmpy ships, and
+zips into ``<out_dir>/<model identifier>.fmu``:
+
+- ``modelDescription.xml`` and ``binaries/<platform>/<identifier>.so`` (RPATH ``$ORIGIN``);
+- ``sources/``, the staged folder itself, with the FMI 2.0 ``<SourceFiles>`` list or the FMI
+  3.0 ``sources/buildDescription.xml``, so that another platform's tool builds its binary;
+- ``documentation/index.html`` (the readme as HTML and how the FMU was packaged:
+  :mod:`fmus.documentation`), ``documentation/readme.md`` and
+  ``documentation/licenses/license.txt`` (:mod:`fmus.license`).
+
+Only binaries for the machine that builds are made (Linux or macOS). Nothing here depends on
+which model it builds.
 
 :func:`build_bundled` builds the models of :data:`MODELS` for every FMI version;
 :func:`ensure_bundled` builds one only when it is missing, older than its sources or not in
@@ -18,19 +28,22 @@ import hashlib
 import importlib.util
 import os
 import platform
+import re
 import shlex
 import shutil
 import subprocess
 import sys
 import tempfile
 import uuid
-import zipfile
 from pathlib import Path
 from typing import Mapping
 
-from fmus import registry
+from fmus import registry, sources
+from fmus.archive import write_zip
 from fmus.description import model_description
-from fmus.variables import c_header, load_model, with_start_values
+from fmus.documentation import index_html
+from fmus.license import LICENSE_TXT
+from fmus.variables import ModelTable, c_header, load_model, with_start_values
 from robocosim.errors import BuildError
 
 __all__ = ["MODELS", "FMI_VERSIONS", "build_fmu", "build_bundled", "ensure_bundled",
@@ -44,10 +57,12 @@ FMI_VERSIONS = {"2.0": "fmi2", "3.0": "fmi3"}
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 COMMON_DIR = PACKAGE_DIR / "common"
-#: The Python that turns a model's table into C and XML: part of every FMU's sources.
-GENERATORS = tuple(PACKAGE_DIR / name for name in ("build.py", "variables.py", "description.py"))
-CFLAGS = ("-Wall", "-Wextra", "-Werror", "-fvisibility=hidden", "-O2", "-shared", "-fPIC",
-          "-ffp-contract=off")
+#: The Python that turns a model's table into C, XML and the archive: part of every FMU's
+#: sources.
+GENERATORS = tuple(PACKAGE_DIR / name for name in (
+    "build.py", "variables.py", "description.py", "sources.py", "documentation.py",
+    "license.py", "archive.py"))
+CFLAGS = ("-Wall", "-Wextra", "-Werror", *sources.COMPILER_OPTIONS, "-shared", "-fPIC")
 COMPILE_TIMEOUT = 300.0
 
 
@@ -102,10 +117,11 @@ def _check_version(fmi_version: str) -> None:
         raise BuildError(f"FMI version {fmi_version!r}: expected one of {sorted(FMI_VERSIONS)}")
 
 
-def _c_sources(model_dir: Path, fmi_version: str) -> list[Path]:
+def _common_files(fmi_version: str) -> list[Path]:
+    """The glue of ``fmus/common`` an FMU of ``fmi_version`` is compiled with."""
     other = "fmi3" if fmi_version == "2.0" else "fmi2"
-    common = [p for p in sorted(COMMON_DIR.glob("*.c")) if not p.name.startswith(other)]
-    return sorted(model_dir.glob("*.c")) + common
+    return [p for p in sorted(COMMON_DIR.iterdir()) if p.suffix in (".c", ".h")
+            and not (p.suffix == ".c" and p.name.startswith(other))]
 
 
 def source_files(model_dir: Path | str) -> list[Path]:
@@ -129,12 +145,24 @@ def instantiation_token(model_dir: Path | str, fmi_version: str,
     return "{" + str(uuid.UUID(bytes=digest.digest()[:16], version=5)) + "}"
 
 
-def _compile(model_dir: Path, fmi_version: str, include_dir: Path, library: Path) -> None:
-    command = [*find_compiler(), *CFLAGS, "-I", str(include_dir), "-I", str(model_dir),
-               "-I", str(COMMON_DIR), "-I", str(fmi_headers()),
-               *map(str, _c_sources(model_dir, fmi_version)), "-o", str(library), "-lm"]
+def _link_flags() -> list[str]:
+    """Shared objects the library loads are looked up beside it first: FMI's RPATH=$ORIGIN
+    (DT_RPATH, not the newer DT_RUNPATH, which LD_LIBRARY_PATH would override)."""
+    if sys.platform == "darwin":
+        return ["-Wl,-rpath,@loader_path"]
+    return ["-Wl,--disable-new-dtags,-rpath,$ORIGIN"]
+
+
+def _compile(staged: sources.Staged, model_dir: Path, fmi_version: str,
+             library: Path) -> None:
+    """Compile the staged folder from inside it (relative names: the binary does not depend
+    on where the build ran); a model that is not self-contained also sees its own folder and
+    the glue's, as before sources/ were staged (``../Planar2R/model.c`` from fmus/common)."""
+    own = [] if staged.self_contained else ["-I", str(model_dir), "-I", str(COMMON_DIR)]
+    command = [*find_compiler(), *CFLAGS, "-I", ".", *own, "-I", str(fmi_headers()),
+               *staged.c_files, "-o", str(library), "-lm", *_link_flags()]
     try:
-        result = subprocess.run(command, capture_output=True, text=True,
+        result = subprocess.run(command, capture_output=True, text=True, cwd=staged.folder,
                                 timeout=COMPILE_TIMEOUT, check=False)
     except (OSError, subprocess.TimeoutExpired) as exc:
         raise BuildError(f"cannot run the C compiler {command[0]}: {exc}") from None
@@ -142,6 +170,24 @@ def _compile(model_dir: Path, fmi_version: str, include_dir: Path, library: Path
         raise BuildError(f"compiling {model_dir} for FMI {fmi_version} failed "
                          f"({Path(command[0]).name} exited with {result.returncode}):\n"
                          f"{(result.stderr or result.stdout).strip()}")
+
+
+_SOLVER_STEP = re.compile(r"^[ \t]*#[ \t]*define[ \t]+SOLVER_STEP[ \t]*\([ \t]*(\w+)[ \t]*\)"
+                          r"[() \t]*\1[() \t]*->[ \t]*(\w+)[() \t]*$", re.M)
+
+
+def fixed_step(model: ModelTable, staged: sources.Staged) -> tuple[str, float] | None:
+    """(name, start value) of the parameter that SOLVER_STEP reads (``#define
+    SOLVER_STEP(m) ((m)->solver_step)`` in a header of the model), or None."""
+    for name in staged.files:
+        if not name.endswith(".h"):
+            continue
+        match = _SOLVER_STEP.search((staged.folder / name).read_text(errors="replace"))
+        if match:
+            var = next((v for v in model.variables if v.designator == match.group(2)), None)
+            if var is not None and var.type == "Float64" and var.start is not None:
+                return var.name, float(var.start)
+    return None
 
 
 def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
@@ -179,41 +225,79 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
     out_dir.mkdir(parents=True, exist_ok=True)
     target = out_dir / f"{model.identifier}.fmu"
     with tempfile.TemporaryDirectory(prefix="robocosim-build-") as tmp:
-        (Path(tmp) / "modelDescription.h").write_text(c_header(model, token))
+        staged = sources.stage(model_dir, _common_files(fmi_version), c_header(model, token),
+                               Path(tmp) / "sources")
         library = Path(tmp) / f"{model.identifier}{suffix}"
-        _compile(model_dir, fmi_version, Path(tmp), library)
-        files = {f"binaries/{folder}/{library.name}": library,
-                 "documentation/readme.md": model_dir / "readme.md"}
-        _write_zip(target, model_description(model, fmi_version, token), files)
+        _compile(staged, model_dir, fmi_version, library)
+        step = fixed_step(model, staged)
+        xml = model_description(model, fmi_version, token,
+                                source_files=staged.c_files if staged.self_contained else (),
+                                fixed_internal_step=step[1] if step else None)
+        binary = f"binaries/{folder}/{library.name}"
+        entries = [("modelDescription.xml", xml), (binary, library.read_bytes()),
+                   *_source_entries(model, staged, fmi_version),
+                   *_documentation(model, model_dir, fmi_version, staged, step, binary)]
+        write_zip(target, entries)
     registry.record(target)
     return target
 
 
-#: Every archive entry gets this time stamp: an FMU's bytes depend on its content only.
-ZIP_TIME = (1980, 1, 1, 0, 0, 0)
+def _source_entries(model: ModelTable, staged: sources.Staged, fmi_version: str):
+    if not staged.self_contained:
+        return []
+    entries = [(f"sources/{name}", (staged.folder / name).read_bytes()) for name in staged.files]
+    if fmi_version == "3.0":
+        entries.append(("sources/buildDescription.xml",
+                        sources.build_description(model.identifier, staged.c_files)))
+    return entries
 
 
-def _entry(fmu: zipfile.ZipFile, arcname: str, data: bytes) -> None:
-    info = zipfile.ZipInfo(arcname, ZIP_TIME)
-    info.compress_type = zipfile.ZIP_DEFLATED
-    info.external_attr = 0o644 << 16
-    fmu.writestr(info, data)
+def _packaging_notes(model: ModelTable, fmi_version: str, staged: sources.Staged,
+                     step: tuple[str, float] | None, binary: str) -> str:
+    """What the build adds to the readme on the page: platforms, steps, how to rebuild."""
+    kinds = " and ".join(k for c, k in (("CO_SIMULATION", "Co-Simulation"),
+                                         ("MODEL_EXCHANGE", "Model Exchange"))
+                         if c in model.capabilities)
+    lines = ["## How this FMU is packaged", "",
+             f"Built by robocosim (fmus/build.py): FMI {fmi_version}, {kinds}.", "",
+             f"- Binary: `{binary}` only, for the platform that built the FMU; for another "
+             "platform, build it from `sources/`."]
+    if "CO_SIMULATION" in model.capabilities:
+        rule = (f"a whole number of `{step[0]}` ({step[1]!r} s at its start value)" if step
+                else "a whole number of the model's fixed solver step")
+        lines.append(f"- Co-Simulation: every communication step must be {rule}; another "
+                     "step size is refused with an error. Keep the step size constant "
+                     "(canHandleVariableCommunicationStepSize is false).")
+    if staged.self_contained:
+        where = ("the `<SourceFiles>` of modelDescription.xml" if fmi_version == "2.0"
+                 else "`sources/buildDescription.xml`")
+        options = " ".join(sources.COMPILER_OPTIONS)
+        lines += [f"- Sources: `sources/` holds every file the binary was compiled from. "
+                  f"Compile the files listed in {where} into one shared library named "
+                  f"`{model.identifier}` with `sources/` and the FMI {fmi_version} headers on "
+                  f"the include path and the options `{options}` (without "
+                  "`-ffp-contract=off` a compiler may fuse multiply-adds and change the "
+                  "results in their last bits), for example:", "",
+                  f"    cd sources && cc -shared -fPIC {options} -I. -I<FMI headers> "
+                  f"{' '.join(staged.c_files)} -o {model.identifier}.so -lm "
+                  "-Wl,-rpath,'$ORIGIN'", ""]
+    else:
+        lines.append("- Sources: none; the model's C includes files outside its folder ("
+                     + "; ".join(f"`{o}`" for o in staged.outside) + ").")
+    lines.append("- License: `documentation/licenses/license.txt`.")
+    return "\n".join(lines) + "\n"
 
 
-def _write_zip(target: Path, xml: bytes, files: dict[str, Path]) -> None:
-    """Zip ``xml`` and the existing ``files`` (archive name -> path) into ``target`` at once."""
-    fd, name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".partial")
-    os.close(fd)
-    try:
-        with zipfile.ZipFile(name, "w") as fmu:
-            _entry(fmu, "modelDescription.xml", xml)
-            for arcname, path in files.items():
-                if path.is_file():
-                    _entry(fmu, arcname, path.read_bytes())
-        os.replace(name, target)
-    finally:
-        if os.path.exists(name):
-            os.unlink(name)
+def _documentation(model: ModelTable, model_dir: Path, fmi_version: str,
+                   staged: sources.Staged, step, binary: str):
+    readme = model_dir / "readme.md"
+    text = readme.read_text(encoding="utf-8", errors="replace") if readme.is_file() else None
+    page = index_html(f"{model.identifier}: {model.description}", text,
+                      _packaging_notes(model, fmi_version, staged, step, binary))
+    entries = [("documentation/index.html", page)]
+    if text is not None:
+        entries.append(("documentation/readme.md", readme.read_bytes()))
+    return entries + [("documentation/licenses/license.txt", LICENSE_TXT.encode())]
 
 
 #: Environment variable naming another build directory for the bundled FMUs (the tests use

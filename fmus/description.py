@@ -18,7 +18,9 @@ LOG_CATEGORIES = {"logEvents": "Instance life cycle (when logging is on)",
                   "logStatusError": "Errors: refused calls and values, divergence"}
 
 
-def model_description(model: ModelTable, fmi_version: str, token: str) -> bytes:
+def model_description(model: ModelTable, fmi_version: str, token: str, *,
+                      source_files: tuple[str, ...] = (),
+                      fixed_internal_step: float | None = None) -> bytes:
     """The modelDescription.xml of ``model`` for ``fmi_version`` ("2.0" or "3.0").
 
     Parameters
@@ -29,11 +31,19 @@ def model_description(model: ModelTable, fmi_version: str, token: str) -> bytes:
         FMI version of the XML.
     token : str
         The GUID (FMI 2.0) or instantiation token (FMI 3.0) compiled into the binary.
+    source_files : tuple of str
+        The C files of ``sources/`` to compile: FMI 2.0 lists them in ``<SourceFiles>`` of
+        each interface (FMI 3.0 in ``sources/buildDescription.xml``, not here).
+    fixed_internal_step : float, optional
+        The fixed internal step (s) of Co-Simulation: FMI 3.0's ``fixedInternalStepSize``.
+
+    Every Co-Simulation interface declares ``canHandleVariableCommunicationStepSize="false"``:
+    the glue accepts only whole numbers of its fixed step, so a master keeps one step size.
     """
     if fmi_version == "2.0":
-        root = _fmi2(model, token)
+        root = _fmi2(model, token, source_files)
     elif fmi_version == "3.0":
-        root = _fmi3(model, token)
+        root = _fmi3(model, token, fixed_internal_step)
     else:
         raise ValueError(f"FMI version {fmi_version!r}: expected '2.0' or '3.0'")
     ET.indent(root)
@@ -51,12 +61,17 @@ def _root(model: ModelTable, fmi_version: str, token_name: str, token: str) -> E
         "variableNamingConvention": "structured"})
 
 
-def _interfaces(root: ET.Element, model: ModelTable, extra: dict[str, dict[str, str]]):
+def _interfaces(root: ET.Element, model: ModelTable, extra: dict[str, dict[str, str]],
+                source_files: tuple[str, ...] = ()):
     names = {"MODEL_EXCHANGE": "ModelExchange", "CO_SIMULATION": "CoSimulation"}
     for capability in ("MODEL_EXCHANGE", "CO_SIMULATION"):
         if capability in model.capabilities:
-            ET.SubElement(root, names[capability], {
+            element = ET.SubElement(root, names[capability], {
                 "modelIdentifier": model.identifier, **extra[capability]})
+            if source_files:
+                files = ET.SubElement(element, "SourceFiles")
+                for name in source_files:
+                    ET.SubElement(files, "File", {"name": name})
 
 
 def _units_and_categories(root: ET.Element, model: ModelTable) -> None:
@@ -112,12 +127,12 @@ def _dependencies(v: Variable, number: dict[str, int]) -> dict[str, str]:
     return {"dependencies": " ".join(str(i) for i in sorted(number[n] for n in v.depends_on))}
 
 
-def _fmi2(model: ModelTable, token: str) -> ET.Element:
+def _fmi2(model: ModelTable, token: str, source_files: tuple[str, ...]) -> ET.Element:
     root = _root(model, "2.0", "guid", token)
     root.set("numberOfEventIndicators", "0")
     flags = {"canNotUseMemoryManagementFunctions": "true"}
     _interfaces(root, model, {"MODEL_EXCHANGE": flags, "CO_SIMULATION": {
-        **flags, "canHandleVariableCommunicationStepSize": "true"}})
+        **flags, "canHandleVariableCommunicationStepSize": "false"}}, source_files)
     _units_and_categories(root, model)
     variables = ET.SubElement(root, "ModelVariables")
     index = {v.name: i for i, v in enumerate(model.variables, start=1)}
@@ -140,12 +155,14 @@ def _fmi2(model: ModelTable, token: str) -> ET.Element:
     return root
 
 
-def _fmi3(model: ModelTable, token: str) -> ET.Element:
+def _fmi3(model: ModelTable, token: str, fixed_internal_step: float | None) -> ET.Element:
     root = _root(model, "3.0", "instantiationToken", token)
+    step = {} if fixed_internal_step is None else {
+        "fixedInternalStepSize": _number(fixed_internal_step)}
     _interfaces(root, model, {
         "MODEL_EXCHANGE": {"canGetAndSetFMUState": "false"},
-        "CO_SIMULATION": {"canHandleVariableCommunicationStepSize": "true",
-                          "canGetAndSetFMUState": "false", "hasEventMode": "false"}})
+        "CO_SIMULATION": {"canHandleVariableCommunicationStepSize": "false",
+                          "canGetAndSetFMUState": "false", "hasEventMode": "false", **step}})
     _units_and_categories(root, model)
     variables = ET.SubElement(root, "ModelVariables")
     time = {"name": "time", "valueReference": "0", "causality": "independent",

@@ -57,7 +57,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (!functions) return NULL;
     return createInstance(__func__, instanceName,
                           fmuType == fmi2ModelExchange ? ModelExchange : CoSimulation, fmuGUID,
-                          loggingOn, logAdapter, (GenericFunction)functions->logger,
+                          "GUID", loggingOn, logAdapter, (GenericFunction)functions->logger,
                           functions->componentEnvironment);
 }
 

@@ -65,8 +65,9 @@ fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName,
                                           fmi3LogMessageCallback logger) {
     (void)resourcePath;
     (void)visible;
-    return createInstance(__func__, instanceName, ModelExchange, instantiationToken, loggingOn,
-                          logAdapter, (GenericFunction)logger, instanceEnvironment);
+    return createInstance(__func__, instanceName, ModelExchange, instantiationToken,
+                          "instantiation token", loggingOn, logAdapter, (GenericFunction)logger,
+                          instanceEnvironment);
 }
 
 fmi3Instance fmi3InstantiateCoSimulation(
@@ -82,8 +83,9 @@ fmi3Instance fmi3InstantiateCoSimulation(
     (void)nRequiredIntermediateVariables;
     (void)intermediateUpdate;
     ModelInstance *comp = createInstance(__func__, instanceName, CoSimulation,
-                                         instantiationToken, loggingOn, logAdapter,
-                                         (GenericFunction)logger, instanceEnvironment);
+                                         instantiationToken, "instantiation token", loggingOn,
+                                         logAdapter, (GenericFunction)logger,
+                                         instanceEnvironment);
     if (comp && eventModeUsed) {
         logError(comp, "%s: eventModeUsed = true: this FMU has no event mode in "
                  "Co-Simulation (hasEventMode = false)", __func__);

@@ -69,7 +69,8 @@ static bool supports(InterfaceType type) {
 }
 
 ModelInstance *createInstance(const char *function, const char *instanceName,
-                              InterfaceType type, const char *token, bool loggingOn,
+                              InterfaceType type, const char *token, const char *tokenName,
+                              bool loggingOn,
                               LogAdapter *logAdapter, GenericFunction logger, void *environment) {
     ModelInstance *comp = calloc(1, sizeof *comp);
     if (!comp) return NULL;
@@ -87,7 +88,7 @@ ModelInstance *createInstance(const char *function, const char *instanceName,
         logError(comp, "%s: this FMU does not support %s", function,
                  type == ModelExchange ? "Model Exchange" : "Co-Simulation");
     } else if (!token || strcmp(token, INSTANTIATION_TOKEN) != 0) {
-        logError(comp, "%s: instantiation token %s does not match the FMU's %s", function,
+        logError(comp, "%s: %s %s does not match the FMU's %s", function, tokenName,
                  token ? token : "(null)", INSTANTIATION_TOKEN);
     } else {
         resetInstance(comp);

@@ -74,8 +74,11 @@ typedef struct ModelInstance {
 } ModelInstance;
 
 /* instance.c: life cycle, logging, state checks, values */
+/* `token` is the importer's GUID (FMI 2.0) or instantiation token (FMI 3.0): `tokenName`
+ * says which, for the message when it does not match. */
 ModelInstance *createInstance(const char *function, const char *instanceName,
-                              InterfaceType type, const char *token, bool loggingOn,
+                              InterfaceType type, const char *token, const char *tokenName,
+                              bool loggingOn,
                               LogAdapter *logAdapter, GenericFunction logger, void *environment);
 void freeInstance(ModelInstance *comp);
 void resetInstance(ModelInstance *comp);
