@@ -11,16 +11,21 @@
                          resources/controller.ssv and resources/plant.ssv (the scenario's
                          values), and both FMUs under resources/
 
-A port map's scale and offset become the connections' linear transformations.
+A port map's scale and offset become the connections' linear transformations. The
+controller's inputs start at the plant's initial outputs (:func:`initial_outputs`), so that a
+master that steps before it first passes values on gives the law a state the plant has. Every
+file is written as :mod:`fmus.archive` writes archives (the same modes).
 """
 
 from __future__ import annotations
 
-import shutil
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
+from controller import robots
 from cosim import fmu as fmu_access
 from cosim.fmu.archive import FmuInfo
 from cosim.plant import setup as plant_setup
@@ -28,11 +33,13 @@ from cosim.scenario import Scenario
 from cosim.ssp.check import FMI_TYPES
 from cosim.ssp.model import Component, Connection, Connector, Parameter, System, Unit
 from cosim.ssp.write import write_ssp
+from fmus.archive import publish
 from fmus.build import build_fmu, bundled_model_dir
 from fmus.controller import ControllerSpec, build_controller
+from fmus.controller.table import measurement_names, reference_names
 from robocosim.errors import ScenarioError
 
-__all__ = ["Exported", "controller_spec", "export"]
+__all__ = ["Exported", "controller_spec", "export", "initial_outputs"]
 
 CONTROLLER, PLANT = "controller", "plant"
 SIGNALS_IN = ("q", "qd", "x", "xd")
@@ -45,12 +52,40 @@ class Exported:
     system: Path
 
 
-def controller_spec(scenario: Scenario, reference_inputs: bool = False) -> ControllerSpec:
-    """The controller FMU of ``scenario`` (its reference as inputs if asked)."""
+def initial_outputs(scenario: Scenario, a_k) -> dict[str, float]:
+    """What the plant shows at t_0, by the controller's input names (SI): q = q_0,
+    qd = qd_0, x = f(q_0) and xd = J(q_0) qd_0 with the plant's kinematic parameters
+    ``a_k`` (the robot model's kernels, eqs. 1 and 2)."""
+    model = scenario.model
+    q0, qd0 = np.asarray(scenario.q0, float), np.asarray(scenario.qd0, float)
+    a_k = np.asarray(a_k, float)
+    x0 = np.asarray(robots.fkine(model.token, q0, a_k), float)
+    xd0 = np.asarray(robots.jacobian(model.token, q0, a_k), float) @ qd0
+    values = [*q0, *qd0, *x0, *xd0]
+    return {name: float(v) for name, v in zip(measurement_names(model.n), values)}
+
+
+def _plant_a_k(scenario: Scenario, setup) -> np.ndarray:
+    """The plant's a_k: the true one when its FMU declares the physical parameters (the
+    bundled and derived plants), else the robot model's default (nominal) one."""
+    if setup is not None and setup.true_parameters is not None:
+        return np.asarray(setup.true_parameters["a_k"], float)
+    return np.asarray(scenario.model.true_parameters({})[1], float)
+
+
+def controller_spec(scenario: Scenario, reference_inputs: bool = False,
+                    setup=None) -> ControllerSpec:
+    """The controller FMU of ``scenario`` (its reference as inputs if asked), its inputs
+    starting at the plant's initial outputs (and r(t_0) for reference inputs)."""
+    starts = initial_outputs(scenario, _plant_a_k(scenario, setup))
+    if reference_inputs:
+        r0 = scenario.trajectory.sample(scenario.start_time)[0]
+        starts.update(zip(reference_names(scenario.model.n), map(float, r0)))
     return ControllerSpec(scenario.law, scenario.params, scenario.model, scenario.theta0,
                           None if reference_inputs else scenario.trajectory, scenario.step,
                           scenario.start_time, scenario.start_time + scenario.duration,
-                          f"scenario {scenario.name}", scenario.data["description"])
+                          f"scenario {scenario.name}", scenario.data["description"],
+                          input_starts=starts)
 
 
 def _ssp_type(var) -> str:
@@ -80,8 +115,7 @@ def _plant_fmu(scenario: Scenario, setup, folder: Path, fmi_version: str) -> Pat
     if not setup.info.co_simulation:
         raise ScenarioError(f"{scenario.source}: plant.fmu: {setup.info.name} has no "
                             "Co-Simulation interface; an SSP system needs one")
-    folder.mkdir(parents=True, exist_ok=True)
-    return Path(shutil.copyfile(setup.info.path, folder / "plant.fmu"))
+    return publish(setup.info.path, folder / "plant.fmu")
 
 
 def _links(scenario: Scenario, ports) -> list[Connection]:
@@ -150,11 +184,11 @@ def export(scenario: Scenario, out: str | Path, fmi_version: str = "2.0",
     setup = plant_setup.prepare(scenario)
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="robocosim-export-") as tmp:
-        built_c = build_controller(controller_spec(scenario, reference_inputs), Path(tmp),
-                                   fmi_version)
+        built_c = build_controller(controller_spec(scenario, reference_inputs, setup),
+                                   Path(tmp), fmi_version)
         built_p = _plant_fmu(scenario, setup, Path(tmp) / PLANT, fmi_version)
-        controller = Path(shutil.copyfile(built_c, out / f"{CONTROLLER}.fmu"))
-        plant = Path(shutil.copyfile(built_p, out / f"{PLANT}.fmu"))
+        controller = publish(built_c, out / f"{CONTROLLER}.fmu")
+        plant = publish(built_p, out / f"{PLANT}.fmu")
     system = system_of(scenario, setup, fmu_access.read_info(controller),
                        fmu_access.read_info(plant))
     ssp = write_ssp(system, {f"resources/{CONTROLLER}.fmu": controller,

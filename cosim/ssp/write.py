@@ -3,25 +3,23 @@
 The SSD lists every component with its connectors (type and unit), the connections, the
 units, and the default experiment; the fixed step goes into the Open Simulation Platform's
 annotation of the default experiment, where libcosim reads it. Each component's parameter
-values go into ``resources/<component>.ssv``, bound to it. The archive is deterministic: the
-same system and FMUs give the same bytes.
+values go into ``resources/<component>.ssv``, bound to it, with the definitions of the units
+they use (SSP 1.0: a parameter's unit references a unit of the enclosing file). The archive
+is deterministic (the same system and FMUs give the same bytes) and written as every archive
+robocosim writes (:mod:`fmus.archive`: the same entry and file modes as the FMUs).
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
 import xml.etree.ElementTree as ET
-import zipfile
 from pathlib import Path
 
 from cosim.ssp.model import (OSP, OSP_TYPE, ROBOCOSIM, ROBOCOSIM_TYPE, SSC, SSD, SSD_NAME, SSV,
-                             Component, Connection, Parameter, System)
+                             Component, Connection, Parameter, System, Unit)
+from fmus.archive import write_zip
 
 __all__ = ["ssd_xml", "ssv_xml", "write_ssp"]
 
-#: zip entries get this time stamp, so that the archive depends on its content only
-ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 PREFIXES = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "osp": OSP, "rc": ROBOCOSIM}
 
 
@@ -48,16 +46,44 @@ def _tostring(root: ET.Element) -> bytes:
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True) + b"\n"
 
 
-def ssv_xml(component: Component) -> bytes:
-    """The SSV parameter set of ``component`` (its parameters, typed, with units)."""
+def _units(parent: ET.Element, prefix: str, units) -> None:
+    """An ``<prefix>:Units`` element defining ``units`` (ssc:Unit with its ssc:BaseUnit)."""
+    element = ET.SubElement(parent, _q(prefix, "Units"))
+    for unit in units:
+        u = ET.SubElement(element, _q("ssc", "Unit"), {"name": unit.name})
+        base = {k: str(v) for k, v in unit.exponents.items()}
+        if unit.factor != 1.0:
+            base["factor"] = _number(unit.factor)
+        if unit.offset != 0.0:
+            base["offset"] = _number(unit.offset)
+        ET.SubElement(u, _q("ssc", "BaseUnit"), base)
+
+
+def ssv_xml(component: Component, units: dict[str, Unit] | None = None) -> bytes:
+    """The SSV parameter set of ``component``: its parameters, typed, with units, and the
+    definitions (from ``units``) of the units they use.
+
+    Raises
+    ------
+    ValueError
+        A parameter's unit has no definition in ``units``.
+    """
     root = ET.Element(_q("ssv", "ParameterSet"), {"version": "1.0", "name": component.name})
     parameters = ET.SubElement(root, _q("ssv", "Parameters"))
+    used = []
     for p in component.parameters:
         element = ET.SubElement(parameters, _q("ssv", "Parameter"), {"name": p.name})
         attributes = {"value": _value(p)}
         if p.unit and p.type == "Real":
             attributes["unit"] = p.unit
+            used += [] if p.unit in used else [p.unit]
         ET.SubElement(element, _q("ssv", p.type), attributes)
+    missing = [u for u in used if u not in (units or {})]
+    if missing:
+        raise ValueError(f"parameter set of {component.name}: no definition of the units "
+                         f"{missing}")
+    if used:
+        _units(root, "ssv", [units[u] for u in sorted(used)])
     return _tostring(root)
 
 
@@ -112,15 +138,7 @@ def ssd_xml(system: System) -> bytes:
     for connection in system.connections:
         _connection(connections, connection)
     if system.units:
-        units = ET.SubElement(root, _q("ssd", "Units"))
-        for unit in system.units.values():
-            u = ET.SubElement(units, _q("ssc", "Unit"), {"name": unit.name})
-            base = {k: str(v) for k, v in unit.exponents.items()}
-            if unit.factor != 1.0:
-                base["factor"] = _number(unit.factor)
-            if unit.offset != 0.0:
-                base["offset"] = _number(unit.offset)
-            ET.SubElement(u, _q("ssc", "BaseUnit"), base)
+        _units(root, "ssd", system.units.values())
     _experiment(root, system)
     if system.scenario is not None:
         annotations = ET.SubElement(root, _q("ssd", "Annotations"))
@@ -134,32 +152,13 @@ def ssd_xml(system: System) -> bytes:
     return _tostring(root)
 
 
-def _entry(archive: zipfile.ZipFile, name: str, data: bytes) -> None:
-    info = zipfile.ZipInfo(name, ZIP_TIME)
-    info.compress_type = zipfile.ZIP_DEFLATED
-    info.external_attr = 0o644 << 16
-    archive.writestr(info, data)
-
-
 def write_ssp(system: System, fmus: dict[str, Path], target: Path | str) -> Path:
     """Zip the SSD, the parameter sets and the FMUs (archive path -> file) into ``target``.
 
     The file is replaced atomically, so that a reader never sees half an archive.
     """
-    target = Path(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, partial = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.")
-    os.close(fd)
-    try:
-        with zipfile.ZipFile(partial, "w") as archive:
-            _entry(archive, SSD_NAME, ssd_xml(system))
-            for component in system.components:
-                if component.parameter_file:
-                    _entry(archive, component.parameter_file, ssv_xml(component))
-            for name in sorted(fmus):
-                _entry(archive, name, Path(fmus[name]).read_bytes())
-        os.replace(partial, target)
-    finally:
-        if os.path.exists(partial):
-            os.unlink(partial)
-    return target
+    entries = [(SSD_NAME, ssd_xml(system))]
+    entries += [(c.parameter_file, ssv_xml(c, system.units)) for c in system.components
+                if c.parameter_file]
+    entries += [(name, Path(fmus[name]).read_bytes()) for name in sorted(fmus)]
+    return write_zip(target, entries)

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import shutil
 import string
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Mapping
 
 import numpy as np
 import tomli_w
@@ -56,6 +57,9 @@ class ControllerSpec:
         Where it comes from, for the description (e.g. ``scenario controller1``).
     description : str
         One line on what it is.
+    input_starts : mapping, optional
+        Start values of inputs by name (SI): the plant's initial outputs q, qd, x, xd (and
+        r(t_0) for a reference given as inputs); an input not named starts at 0.
     """
 
     law: LawSpec
@@ -68,6 +72,7 @@ class ControllerSpec:
     stop_time: float
     source: str
     description: str = ""
+    input_starts: Mapping[str, float] = field(default_factory=dict)
 
     def check(self) -> None:
         """Raise BuildError unless the law has a C implementation."""
@@ -81,7 +86,7 @@ def variable_rows(spec: ControllerSpec) -> list[dict]:
     spec.check()
     m, law = spec.model, spec.law
     reference_inputs = spec.trajectory is None
-    rows = table.inputs(m.n, reference_inputs)
+    rows = table.inputs(m.n, reference_inputs, spec.input_starts)
     rows += table.outputs(m.n, m.n_ad, m.n_ak, law.command, law.adapts_dynamics,
                           reference_inputs)
     rows += table.gains(law, spec.params)

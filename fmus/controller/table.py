@@ -4,7 +4,9 @@ Every gain, initial estimate and trajectory field becomes a parameter whose star
 the one given, so that the FMU reproduces its scenario with no value set. Matrices become
 one parameter per entry (``K[1,2]``, FMI's structured naming, 1-based); the C side stores
 them row-major (``gains.K[1]``). Inputs are the measurement y = [q, qd, x, xd] (and the
-reference r = [x_d, xd_d, xdd_d] when it comes from outside); outputs are the command, the
+reference r = [x_d, xd_d, xdd_d] when it comes from outside), starting at the values given
+(the plant's initial outputs, so that a master that steps before it first sets the inputs
+still gives the law a state a plant can have), or 0; outputs are the command, the
 estimates theta_k, dx, dx', s, det J_hat, the projection bits and the law's status (and the
 reference when it is computed inside). Each output declares the inputs it depends on
 directly (``depends_on``): the command, s and the diagnostics depend on the inputs of the
@@ -15,6 +17,8 @@ from __future__ import annotations
 
 import math
 import sys
+from typing import Mapping
+
 import numpy as np
 
 from controller.laws.gains import Matrix, ProjectionTable
@@ -69,14 +73,32 @@ def command_names(n: int, command: str) -> list[str]:
     return [f"tau{i}" if command == "torque" else f"qd{i}_cmd" for i in range(1, n + 1)]
 
 
-def inputs(n: int, reference_inputs: bool) -> list[dict]:
-    """y (and r when it comes from outside), each starting at 0."""
-    rows = []
+def inputs(n: int, reference_inputs: bool,
+           starts: Mapping[str, float] | None = None) -> list[dict]:
+    """y (and r when it comes from outside), each starting at ``starts[name]`` or 0.
+
+    Raises
+    ------
+    BuildError
+        ``starts`` names something other than an input, or a value that is not finite.
+    """
+    rows, starts = [], dict(starts or {})
     groups = [("y", _SIGNALS_Y)] + ([("r", _SIGNALS_R)] if reference_inputs else [])
     for array, signals in groups:
         for s, (sig, unit, text) in enumerate(signals):
             rows += [_row(f"{sig}{i}", "input", f"{array}[{s * n + i - 1}]",
                           f"{text} {i}", unit, start=0.0) for i in range(1, n + 1)]
+    unknown = sorted(set(starts) - {row["name"] for row in rows})
+    if unknown:
+        raise BuildError(f"input start values for {unknown}: the controller has no such "
+                         f"inputs; expected some of {[row['name'] for row in rows]}")
+    for row in rows:
+        value = starts.get(row["name"], 0.0)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value):
+            raise BuildError(f"input start value {row['name']} = {value!r}: expected a "
+                             "finite number")
+        row["start"] = float(value)
     return rows
 
 
