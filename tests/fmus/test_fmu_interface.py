@@ -10,6 +10,7 @@ import re
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
 from fmus.build import fmi_headers
@@ -109,15 +110,29 @@ def test_every_function_of_the_fmi_header_is_exported(fmu):
     assert len(names) > 40 and missing == []
 
 
-def test_a_wrong_guid_is_refused_with_a_message(built_fmus):
+def test_a_wrong_guid_is_refused_with_a_message_naming_it_a_guid(built_fmus):
     fmu = built_fmus["2.0"]
     plant = Plant(fmu)
     slave = FMU2Slave(guid="{00000000-0000-0000-0000-000000000000}",
                       unzipDirectory=str(fmu.unzipdir), modelIdentifier="Planar2R")
     with pytest.raises(Exception, match="instantiate"):
         slave.instantiate(callbacks=plant._callbacks)
-    assert "does not match" in plant.messages
+    assert (f"fmi2Instantiate: GUID {{00000000-0000-0000-0000-000000000000}} does not match "
+            f"the FMU's {fmu.description.guid}") in plant.messages
+    assert "instantiation token" not in plant.messages        # FMI 2.0 says GUID
     plant.free()
+
+
+def test_a_wrong_instantiation_token_is_refused_with_a_message_naming_it(built_fmus):
+    fmu = built_fmus["3.0"]
+    log = []
+    slave = FMU3Slave(guid="{00000000-0000-0000-0000-000000000000}",
+                      unzipDirectory=str(fmu.unzipdir), modelIdentifier="Planar2R")
+    with pytest.raises(Exception, match="instantiate"):
+        slave.instantiate(logMessage=lambda env, status, category, message:
+                          log.append(message.decode()))
+    assert any(m.startswith("fmi3InstantiateCoSimulation: instantiation token {00000000-")
+               and m.endswith(f"does not match the FMU's {fmu.description.guid}") for m in log)
 
 
 def test_unsupported_function_returns_an_error_with_a_message(built_fmus):

@@ -34,15 +34,19 @@ REFUSALS = {
               r"is 1073741824 bytes \(1 GiB\)",
     "liar": r"archive member 'resources/liar.bin' expands beyond its declared size of 1048576 "
             r"bytes; refusing it",
-    "entries": r"the archive has 10004 entries; the limit is 10000",
+    "entries": r"the archive has {entries} entries; the limit is 10000",
 }
 
 
 def refusal(name: str, hostile_fmus) -> str:
-    """The expected message of ``name``, with the archive's own declared total filled in."""
+    """The expected message of ``name``, with the archive's own declared total and number
+    of entries (the honest FMU's and 10,001 more) filled in."""
     with zipfile.ZipFile(hostile_fmus[name]) as archive:
         declared = sum(i.file_size for i in archive.infolist())
-    return REFUSALS[name].replace("{declared}", str(declared))
+        entries = len(archive.infolist())
+    assert name != "entries" or entries > 10_001
+    return REFUSALS[name].replace("{declared}", str(declared)).replace("{entries}",
+                                                                        str(entries))
 
 
 @pytest.mark.parametrize("name", sorted(REFUSALS))
