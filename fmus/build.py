@@ -14,8 +14,9 @@ zips into ``<out_dir>/<model identifier>.fmu``:
   :mod:`fmus.documentation`), ``documentation/readme.md`` and
   ``documentation/licenses/license.txt`` (:mod:`fmus.license`).
 
-Only binaries for the machine that builds are made (Linux or macOS). Nothing here depends on
-which model it builds.
+The binary is built for the machine that builds (Linux or macOS); with ``windows_binary``, a
+Windows x86-64 DLL too where the MinGW-w64 cross-compiler is installed (:mod:`fmus.windows`).
+Nothing here depends on which model it builds.
 
 :func:`build_bundled` builds the models of :data:`MODELS` for every FMI version;
 :func:`ensure_bundled` builds one only when it is missing, older than its sources or not in
@@ -38,11 +39,9 @@ import uuid
 from pathlib import Path
 from typing import Mapping
 
-from fmus import registry, sources
+from fmus import packaging, registry, sources, windows
 from fmus.archive import write_zip
 from fmus.description import model_description
-from fmus.documentation import index_html
-from fmus.license import LICENSE_TXT
 from fmus.variables import ModelTable, c_header, load_model, with_start_values
 from robocosim.errors import BuildError
 
@@ -61,7 +60,7 @@ COMMON_DIR = PACKAGE_DIR / "common"
 #: sources.
 GENERATORS = tuple(PACKAGE_DIR / name for name in (
     "build.py", "variables.py", "description.py", "sources.py", "documentation.py",
-    "license.py", "archive.py"))
+    "license.py", "archive.py", "packaging.py", "windows.py"))
 CFLAGS = ("-Wall", "-Wextra", "-Werror", *sources.COMPILER_OPTIONS, "-shared", "-fPIC")
 COMPILE_TIMEOUT = 300.0
 
@@ -153,14 +152,18 @@ def _link_flags() -> list[str]:
     return ["-Wl,--disable-new-dtags,-rpath,$ORIGIN"]
 
 
+def _includes(staged: sources.Staged, model_dir: Path) -> list[str]:
+    return [] if staged.self_contained else ["-I", str(model_dir), "-I", str(COMMON_DIR)]
+
+
 def _compile(staged: sources.Staged, model_dir: Path, fmi_version: str,
              library: Path) -> None:
     """Compile the staged folder from inside it (relative names: the binary does not depend
     on where the build ran); a model that is not self-contained also sees its own folder and
     the glue's, as before sources/ were staged (``../Planar2R/model.c`` from fmus/common)."""
-    own = [] if staged.self_contained else ["-I", str(model_dir), "-I", str(COMMON_DIR)]
-    command = [*find_compiler(), *CFLAGS, "-I", ".", *own, "-I", str(fmi_headers()),
-               *staged.c_files, "-o", str(library), "-lm", *_link_flags()]
+    command = [*find_compiler(), *CFLAGS, "-I", ".", *_includes(staged, model_dir),
+               "-I", str(fmi_headers()), *staged.c_files, "-o", str(library), "-lm",
+               *_link_flags()]
     try:
         result = subprocess.run(command, capture_output=True, text=True, cwd=staged.folder,
                                 timeout=COMPILE_TIMEOUT, check=False)
@@ -191,7 +194,8 @@ def fixed_step(model: ModelTable, staged: sources.Staged) -> tuple[str, float] |
 
 
 def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
-              start_values: Mapping[str, float | int] | None = None) -> Path:
+              start_values: Mapping[str, float | int] | None = None,
+              windows_binary: bool = False) -> Path:
     """Compile the model in ``model_dir`` into ``out_dir/<identifier>.fmu``, and note its
     SHA-256 in the build record (:mod:`fmus.registry`).
 
@@ -206,6 +210,9 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
     start_values : mapping, optional
         Other start values for some inputs or parameters of the table (checked as any value
         set through FMI is), compiled in and written to the XML.
+    windows_binary : bool
+        Also cross-compile a Windows x86-64 DLL (:mod:`fmus.windows`) when MinGW-w64 is
+        installed; without it the FMU has none, and its documentation page says so.
 
     Returns
     -------
@@ -233,71 +240,21 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
         xml = model_description(model, fmi_version, token,
                                 source_files=staged.c_files if staged.self_contained else (),
                                 fixed_internal_step=step[1] if step else None)
-        binary = f"binaries/{folder}/{library.name}"
-        entries = [("modelDescription.xml", xml), (binary, library.read_bytes()),
-                   *_source_entries(model, staged, fmi_version),
-                   *_documentation(model, model_dir, fmi_version, staged, step, binary)]
-        write_zip(target, entries)
+        binaries = {f"binaries/{folder}/{library.name}": library}
+        cross = windows.compiler() if windows_binary else None
+        if cross:
+            dll = Path(tmp) / f"{model.identifier}.dll"
+            windows.compile_dll(cross, staged, _includes(staged, model_dir), fmi_headers(),
+                                dll)
+            binaries[f"binaries/{windows.folder(fmi_version)}/{dll.name}"] = dll
+        notes = packaging.notes(model, fmi_version, staged, step, list(binaries),
+                                windows_missing=windows_binary and not cross)
+        write_zip(target, [("modelDescription.xml", xml),
+                           *((name, path.read_bytes()) for name, path in binaries.items()),
+                           *packaging.source_entries(model, staged, fmi_version),
+                           *packaging.documentation_entries(model, model_dir, notes)])
     registry.record(target)
     return target
-
-
-def _source_entries(model: ModelTable, staged: sources.Staged, fmi_version: str):
-    if not staged.self_contained:
-        return []
-    entries = [(f"sources/{name}", (staged.folder / name).read_bytes()) for name in staged.files]
-    if fmi_version == "3.0":
-        entries.append(("sources/buildDescription.xml",
-                        sources.build_description(model.identifier, staged.c_files)))
-    return entries
-
-
-def _packaging_notes(model: ModelTable, fmi_version: str, staged: sources.Staged,
-                     step: tuple[str, float] | None, binary: str) -> str:
-    """What the build adds to the readme on the page: platforms, steps, how to rebuild."""
-    kinds = " and ".join(k for c, k in (("CO_SIMULATION", "Co-Simulation"),
-                                         ("MODEL_EXCHANGE", "Model Exchange"))
-                         if c in model.capabilities)
-    lines = ["## How this FMU is packaged", "",
-             f"Built by robocosim (fmus/build.py): FMI {fmi_version}, {kinds}.", "",
-             f"- Binary: `{binary}` only, for the platform that built the FMU; for another "
-             "platform, build it from `sources/`."]
-    if "CO_SIMULATION" in model.capabilities:
-        rule = (f"a whole number of `{step[0]}` ({step[1]!r} s at its start value)" if step
-                else "a whole number of the model's fixed solver step")
-        lines.append(f"- Co-Simulation: every communication step must be {rule}; another "
-                     "step size is refused with an error. Keep the step size constant "
-                     "(canHandleVariableCommunicationStepSize is false).")
-    if staged.self_contained:
-        where = ("the `<SourceFiles>` of modelDescription.xml" if fmi_version == "2.0"
-                 else "`sources/buildDescription.xml`")
-        options = " ".join(sources.COMPILER_OPTIONS)
-        lines += [f"- Sources: `sources/` holds every file the binary was compiled from. "
-                  f"Compile the files listed in {where} into one shared library named "
-                  f"`{model.identifier}` with `sources/` and the FMI {fmi_version} headers on "
-                  f"the include path and the options `{options}` (without "
-                  "`-ffp-contract=off` a compiler may fuse multiply-adds and change the "
-                  "results in their last bits), for example:", "",
-                  f"    cd sources && cc -shared -fPIC {options} -I. -I<FMI headers> "
-                  f"{' '.join(staged.c_files)} -o {model.identifier}.so -lm "
-                  "-Wl,-rpath,'$ORIGIN'", ""]
-    else:
-        lines.append("- Sources: none; the model's C includes files outside its folder ("
-                     + "; ".join(f"`{o}`" for o in staged.outside) + ").")
-    lines.append("- License: `documentation/licenses/license.txt`.")
-    return "\n".join(lines) + "\n"
-
-
-def _documentation(model: ModelTable, model_dir: Path, fmi_version: str,
-                   staged: sources.Staged, step, binary: str):
-    readme = model_dir / "readme.md"
-    text = readme.read_text(encoding="utf-8", errors="replace") if readme.is_file() else None
-    page = index_html(f"{model.identifier}: {model.description}", text,
-                      _packaging_notes(model, fmi_version, staged, step, binary))
-    entries = [("documentation/index.html", page)]
-    if text is not None:
-        entries.append(("documentation/readme.md", readme.read_bytes()))
-    return entries + [("documentation/licenses/license.txt", LICENSE_TXT.encode())]
 
 
 #: Environment variable naming another build directory for the bundled FMUs (the tests use
@@ -342,7 +299,8 @@ def _bundled_target(name: str, fmi_version: str, out_dir: Path | None) -> tuple[
     return model_dir, folder / FMI_VERSIONS[fmi_version] / f"{name}.fmu"
 
 
-def build_bundled(out_dir: Path | str | None = None, force: bool = False) -> list[Path]:
+def build_bundled(out_dir: Path | str | None = None, force: bool = False,
+                  windows_binary: bool = False) -> list[Path]:
     """Build every bundled model for every FMI version: ``<out_dir>/fmi2/Planar2R.fmu``, ...
 
     Parameters
@@ -351,6 +309,8 @@ def build_bundled(out_dir: Path | str | None = None, force: bool = False) -> lis
         Build directory (default :func:`default_build_dir`).
     force : bool
         Rebuild even the FMUs that are newer than all their sources.
+    windows_binary : bool
+        Also cross-compile Windows DLLs where MinGW-w64 is installed (:func:`build_fmu`).
 
     Returns
     -------
@@ -362,7 +322,7 @@ def build_bundled(out_dir: Path | str | None = None, force: bool = False) -> lis
         for version in FMI_VERSIONS:
             model_dir, target = _bundled_target(name, version, out_dir)
             if force or _is_stale(target, model_dir):
-                build_fmu(model_dir, target.parent, version)
+                build_fmu(model_dir, target.parent, version, windows_binary=windows_binary)
             fmus.append(target)
     return fmus
 

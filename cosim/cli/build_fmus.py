@@ -15,7 +15,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "build-fmus", help="compile the bundled plant FMUs",
         description="Compile the bundled plant FMUs (FMI 2.0 and 3.0, Co-Simulation and "
-                    "Model Exchange) with the machine's C compiler ($CC, cc or gcc).")
+                    "Model Exchange) with the machine's C compiler ($CC, cc or gcc), and a "
+                    "Windows DLL into each where the MinGW-w64 cross-compiler "
+                    "(x86_64-w64-mingw32-gcc) is installed.")
     parser.add_argument("--force", action="store_true",
                         help="rebuild even the FMUs that are newer than their sources")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
@@ -27,8 +29,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Build, print one line per FMU, return 0; a BuildError reaches ``main``."""
+    from cosim.cli.export import note_windows
     from fmus.build import build_bundled
 
-    for path in build_bundled(out_dir=args.out, force=args.force):
+    note_windows()
+    for path in build_bundled(out_dir=args.out, force=args.force, windows_binary=True):
         print(path)
     return 0

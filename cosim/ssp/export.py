@@ -11,6 +11,7 @@
                          resources/controller.ssv and resources/plant.ssv (the scenario's
                          values), and both FMUs under resources/
 
+Both FMUs get a Windows DLL too where MinGW-w64 is installed (:mod:`fmus.windows`).
 A port map's scale and offset become the connections' linear transformations. The
 controller's inputs start at the plant's initial outputs (:func:`initial_outputs`), so that a
 master that steps before it first passes values on gives the law a state the plant has. Every
@@ -111,7 +112,7 @@ def _parameters(info: FmuInfo, values: dict) -> tuple[Parameter, ...]:
 def _plant_fmu(scenario: Scenario, setup, folder: Path, fmi_version: str) -> Path:
     if scenario.fmu_path() is None:
         return build_fmu(bundled_model_dir(), folder, fmi_version,
-                         start_values=setup.parameters)
+                         start_values=setup.parameters, windows_binary=True)
     if not setup.info.co_simulation:
         raise ScenarioError(f"{scenario.source}: plant.fmu: {setup.info.name} has no "
                             "Co-Simulation interface; an SSP system needs one")
@@ -185,7 +186,7 @@ def export(scenario: Scenario, out: str | Path, fmi_version: str = "2.0",
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="robocosim-export-") as tmp:
         built_c = build_controller(controller_spec(scenario, reference_inputs, setup),
-                                   Path(tmp), fmi_version)
+                                   Path(tmp), fmi_version, windows_binary=True)
         built_p = _plant_fmu(scenario, setup, Path(tmp) / PLANT, fmi_version)
         controller = publish(built_c, out / f"{CONTROLLER}.fmu")
         plant = publish(built_p, out / f"{PLANT}.fmu")

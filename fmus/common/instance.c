@@ -142,14 +142,17 @@ bool allowedIn(ModelInstance *comp, const char *function, const char *variable, 
 bool validArray(ModelInstance *comp, const char *function, const char *argument,
                 const void *array, size_t n) {
     if (array || n == 0) return true;
-    logError(comp, "%s: %s is NULL but %zu values were expected", function, argument, n);
+    /* %lu, not %zu: the C runtime of MinGW's Windows DLLs (msvcrt) has no %zu */
+    logError(comp, "%s: %s is NULL but %lu values were expected", function, argument,
+             (unsigned long)n);
     return false;
 }
 
 bool validCount(ModelInstance *comp, const char *function, const char *argument,
                 size_t n, size_t expected) {
     if (n == expected) return true;
-    logError(comp, "%s: %s = %zu, expected %zu", function, argument, n, expected);
+    logError(comp, "%s: %s = %lu, expected %lu", function, argument, (unsigned long)n,
+             (unsigned long)expected);
     return false;
 }
 

@@ -20,9 +20,10 @@ from fmus.controller.folder import IDENTIFIER, ControllerSpec, write_model_folde
 __all__ = ["ControllerSpec", "IDENTIFIER", "build_controller", "write_model_folder"]
 
 
-def build_controller(spec: ControllerSpec, out_dir: Path | str, fmi_version: str = "2.0"
-                     ) -> Path:
-    """Compile the controller of ``spec`` into ``out_dir/controller.fmu``.
+def build_controller(spec: ControllerSpec, out_dir: Path | str, fmi_version: str = "2.0",
+                     windows_binary: bool = False) -> Path:
+    """Compile the controller of ``spec`` into ``out_dir/controller.fmu`` (with a Windows
+    DLL too if asked and MinGW-w64 is installed: :func:`fmus.build.build_fmu`).
 
     Raises
     ------
@@ -33,4 +34,4 @@ def build_controller(spec: ControllerSpec, out_dir: Path | str, fmi_version: str
 
     with tempfile.TemporaryDirectory(prefix="robocosim-controller-") as tmp:
         folder = write_model_folder(spec, Path(tmp) / IDENTIFIER)
-        return build_fmu(folder, out_dir, fmi_version)
+        return build_fmu(folder, out_dir, fmi_version, windows_binary=windows_binary)
