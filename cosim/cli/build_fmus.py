@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     from cosim.cli.export import note_windows
     from fmus.build import build_bundled
 
-    note_windows()
     for path in build_bundled(out_dir=args.out, force=args.force, windows_binary=True):
         print(path)
+    note_windows()
     return 0

@@ -45,9 +45,9 @@ def run(args) -> int:
     from cosim.scenario import parse_assignments
 
     scenario = api.load_scenario(args.scenario, parse_assignments(args.sets))
-    note_windows()
     exported = api.export(scenario, args.out, fmi_version=args.fmi,
                           reference_inputs=args.reference_inputs)
     for path in (exported.controller, exported.plant, exported.system):
         print(path)
+    note_windows()
     return 0
