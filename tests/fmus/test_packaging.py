@@ -70,7 +70,7 @@ def test_the_readme_reaches_the_page_escaped(tmp_path):
     (model / "readme.md").write_bytes(
         "<!-- Generated: do not edit. -->\n# Decay <b>bold</b> & co\n\n"
         "A paragraph with `<script>alert(1)</script>` and <script>alert(2)</script>, "
-        "**strong**, \u00e9.\n\n| a | b |\n|---|---|\n| <i>x</i> | `y` |\n\n- one\n- two\n\n"
+        "**strong**, \u00e9.\n\n<u>before</u> `a span`\n\n| a | b |\n|---|---|\n| <i>x</i> | `y` |\n\n- one\n- two\n\n"
         "    code <here>\n\n```\n<img src=x onerror=alert(3)>\n```\n".encode()
         + b"Bytes that are not UTF-8: \xff\xfe\n")
     files = members(build_fmu(model, tmp_path / "out", "2.0"))
@@ -83,6 +83,7 @@ def test_the_readme_reaches_the_page_escaped(tmp_path):
     assert "&lt;script&gt;alert(2)&lt;/script&gt;" in html
     assert "<code>&lt;script&gt;alert(1)&lt;/script&gt;</code>" in html
     assert "<h1>Decay &lt;b&gt;bold&lt;/b&gt; &amp; co</h1>" in html
+    assert "<p>&lt;u&gt;before&lt;/u&gt; <code>a span</code></p>" in html
     assert "<td>&lt;i&gt;x&lt;/i&gt;</td><td><code>y</code></td>" in html
     assert "<pre><code>code &lt;here&gt;</code></pre>" in html
     assert "Generated: do not edit" not in html
