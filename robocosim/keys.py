@@ -69,7 +69,7 @@ class Number(Kind):
         word = "an integer" if self.integer else "a number"
         low, high = self.minimum, self.maximum
         if self.positive:
-            return f"{word} > 0"
+            return f"{word} > 0" if high is None else f"{word} in (0, {high:g}]"
         if low is not None and high is not None:
             return f"{word} in [{low:g}, {high:g}]"
         if low is not None:

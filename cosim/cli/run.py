@@ -23,6 +23,11 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--isolate", action="store_true",
                    help="run the FMU in a worker process: a crash of its binary ends the run "
                         "as failed, with the data up to it kept (plant.isolate)")
+    p.add_argument("--realtime", nargs="?", const="1", metavar="FACTOR",
+                   help="pace the run to the wall clock: FACTOR simulated seconds per second "
+                        "(1 real time, the default; 0.5 half speed); each step's lateness and "
+                        "compute time are recorded, overruns counted (realtime.factor; the "
+                        "other [realtime] keys by --set)")
     p.add_argument("--step", type=float, metavar="S",
                    help="SSP systems only: communication step (s) instead of the system's")
     p.add_argument("--stop-time", type=float, metavar="S",
@@ -48,12 +53,30 @@ def run(args) -> int:
                             "--set step=... or --set duration=...")
     overrides = parse_assignments(args.sets)
     overrides.update(plant_overrides(args, overrides))
+    overrides.update(realtime_overrides(args.realtime, overrides))
     scenario = api.load_scenario(args.scenario, overrides)
     result = api.run(scenario, args.out, progress=not args.quiet)
     if not args.quiet:
         print(one_line(result))
         print(f"run folder: {result.folder}")
     return 0 if result.status == "ok" else 1
+
+
+def realtime_overrides(value: str | None, sets: dict) -> dict:
+    """realtime.factor from --realtime FACTOR, checked as the scenario key is."""
+    from cosim.scenario.keys import REALTIME_FACTOR
+    from robocosim.errors import ScenarioError
+
+    if value is None:
+        return {}
+    if "realtime.factor" in sets or "realtime" in sets:
+        raise ScenarioError("--realtime and --set realtime.factor=... both set "
+                            "realtime.factor; give only one")
+    try:
+        return {"realtime.factor": REALTIME_FACTOR.kind.parse(float(value), {})}
+    except ValueError:
+        raise ScenarioError(f"--realtime: expected {REALTIME_FACTOR.kind.describe()} (1 is "
+                            f"real time, 0.5 half speed), got {value!r}") from None
 
 
 def plant_overrides(args, sets: dict) -> dict:

@@ -14,6 +14,9 @@ def run_system(args) -> int:
     from cosim import api
     from cosim.cli.summary import one_line
 
+    if getattr(args, "realtime", None) is not None:
+        raise SspError(f"--realtime applies to scenarios; an SSP system ({args.scenario}) "
+                       f"runs as fast as it can")
     for attribute, flag in SCENARIO_ONLY:
         if getattr(args, attribute):
             raise SspError(f"{flag} applies to scenarios, not to an SSP system "

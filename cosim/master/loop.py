@@ -28,6 +28,7 @@ from controller._jit import compiled_for
 from cosim import fmu as fmu_access
 from cosim.master import budget
 from cosim.master import cycle as cyc
+from cosim.master import pacing
 from cosim.master.limits import task_error_limit
 from cosim.master.metrics import MetricsAccumulator
 from cosim.master.recorder import Recorder
@@ -207,6 +208,11 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
     """
     setup = plant_setup.prepare(scenario)
     cols = columns(scenario)
+    # -- paced runs (issue 23): two timing columns, and a pacing this process can have
+    if pacing.Pacing.of(scenario) is not None:
+        cols.update(pacing.COLUMNS)
+        pacing.check(scenario)
+    # --
     budget.check(scenario, Path(out), len(cols))
     wall0 = time.perf_counter()
     log = fmu_access.MessageLog()
@@ -247,10 +253,14 @@ def _simulate(scenario, setup, plant, folder, cols, progress, on_flush) -> dict:
     with _slow_notice(f"compiling {scenario.law.name} for {scenario.model.name} (numba; "
                       f"cached after the first run)...", progress):
         loop = _Loop(scenario, setup, plant, recorder, acc, on_flush)
+    # -- paced runs (issue 23): the same loop, each step held to a wall-clock deadline
+    paced = pacing.PacedBlocks.of(scenario, loop)
+    blocks = loop.block if paced is None else paced.block
+    # --
     bar = _progress(scenario, progress)
     failure = None
     try:
-        while loop.block(scenario.steps, bar.update):
+        while blocks(scenario.steps, bar.update):
             pass
     except FmuError as exc:
         failure = (str(exc), exc.time)
@@ -258,7 +268,9 @@ def _simulate(scenario, setup, plant, folder, cols, progress, on_flush) -> dict:
         failure = ("interrupted by the user", None)
     finally:
         bar.close()
-    return _metrics(scenario, loop, acc, failure)
+    if paced is None:
+        return _metrics(scenario, loop, acc, failure)
+    return {**_metrics(scenario, loop, acc, failure or paced.failure), **paced.metrics()}
 
 
 def _metrics(scenario, loop: _Loop, acc: MetricsAccumulator,

@@ -31,6 +31,10 @@ TOP: tuple[Key, ...] = (
     Key("trajectory", Table("trajectory keys"), "the desired task-space trajectory"),
     Key("initial", Table("initial-state keys"), "the initial state and estimates"),
     Key("limits", Table("limit keys"), "divergence thresholds", default={}),
+    Key("realtime", Table("real-time keys"), "pace the run to the wall clock "
+        "(`robocosim run --realtime`); absent: as fast as it can", default={}),
+    Key("serve", Table("service keys"), "the controller as a UDP service "
+        "(`robocosim serve`)", default={}),
     Key("max_data_bytes", Number(positive=True), "refuse to start a run whose time series "
         "would take more than this (estimated as rows x columns x 8 bytes, an upper bound); "
         "a run larger than its disk's free space is refused too", "B", default=2.0e9),
@@ -80,6 +84,36 @@ LIMITS: tuple[Key, ...] = (
         "diverged", "rad/s", default=1000.0),
     Key("max_abs_command", Number(positive=True), "|u_i| beyond which the run has diverged "
         "(never sent to the plant)", "N.m or rad/s", default=1.0e6),
+)
+
+#: Keys of [realtime] (:mod:`cosim.master.pacing`): step k starts at the wall-clock deadline
+#: t_wall0 + k h / factor; an overrun is a step whose work ends after the next deadline.
+REALTIME_FACTOR = Key("factor", Number(positive=True, maximum=1000.0), "simulated seconds "
+                      "per wall-clock second: 1 real time, 0.5 half speed (--realtime "
+                      "[FACTOR]); absent: the run is not paced", "1", default=None,
+                      default_text="none (not paced)")
+REALTIME: tuple[Key, ...] = (
+    REALTIME_FACTOR,
+    Key("spin_s", Number(minimum=0.0, maximum=0.1), "busy-wait this long before each deadline "
+        "instead of sleeping up to it (a sleep wakes late); at most the wall period", "s",
+        default=0.0002),
+    Key("on_overrun", Text(("continue", "fail")), "continue: overruns are counted; fail: "
+        "the run stops as failed after max_overruns_in_row overruns in a row",
+        default="continue"),
+    Key("max_overruns_in_row", Number(integer=True, minimum=1, maximum=1.0e9), "overruns in "
+        "a row that fail the run (on_overrun = \"fail\")", default=3),
+    Key("fifo_priority", Number(integer=True, minimum=0, maximum=99), "run the paced loop "
+        "under SCHED_FIFO at this priority (Linux; needs CAP_SYS_NICE, refused otherwise); "
+        "0: the normal scheduler", default=0),
+)
+
+#: Keys of [serve] (:mod:`cosim.service`; docs/serve.md).
+SERVE: tuple[Key, ...] = (
+    Key("timeout_s", Number(positive=True, maximum=3600.0), "a silence of the client longer "
+        "than this, once the session has started, is a timeout: the service sends it the "
+        "on_silence command once, with status 16", "s", default=0.1),
+    Key("on_silence", Text(("hold", "zero")), "the command sent on a timeout: hold the last "
+        "one, or zero", default="zero"),
 )
 
 LAW_NAME = Key("name", Text(tuple(laws.LAWS)), "the control law (its gains: below)")

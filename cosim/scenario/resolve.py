@@ -92,6 +92,11 @@ def resolve(raw: Mapping, source: str, base_dir: Path, *, default_name: str | No
     data["limits"] = {k: v for k, v in read_all(top["limits"], keys.LIMITS, fail,
                                                 "limits.").items() if v is not None}
     data["max_data_bytes"] = top["max_data_bytes"]
+    # [realtime] and [serve] stay out of the resolved table unless given
+    for name, table in (("realtime", keys.REALTIME), ("serve", keys.SERVE)):
+        if name in raw:
+            data[name] = {k: v for k, v in read_all(top[name], table, fail,
+                                                    f"{name}.").items() if v is not None}
     return Scenario(source, Path(base_dir), data, model, spec, params, trajectory, theta0, q0,
                     qd0, dict(overrides or {}), label)
 
