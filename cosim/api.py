@@ -7,6 +7,8 @@
 >>> df = result.timeseries()          # pandas DataFrame, one row per step
 >>> rc.export(sc, "out/k50")           # out/k50/controller.fmu, plant.fmu, system.ssp
 >>> rc.run_system("out/k50/system.ssp", "runs/k50-ssp")
+>>> ctrl = rc.controller(sc)           # u = ctrl.step(t, y): the run's commands, to the bit
+>>> rc.serve(sc, "127.0.0.1:9000")     # the same controller as a UDP service, one session
 """
 
 from __future__ import annotations
@@ -88,6 +90,30 @@ def run_system(ssp: str | Path, out: str | Path | None = None, *, step: float | 
         result = systems.run_system(bound, out or Path("runs") / Path(ssp).stem, tm)
     finally:
         bound.archive.close()
+    if report:
+        from reports import write_run_report
+
+        write_run_report(result.folder)
+    return result
+
+
+def controller(scenario: Scenario):
+    """The controller of ``scenario`` as a step function: ``u = ctrl.step(t, y)`` with y =
+    [q, qd, x, xd] in SI at t, ``ctrl.reset()``; the commands of a run for the same y, to
+    the bit (:class:`cosim.service.controller.Controller`)."""
+    from cosim.service import Controller
+
+    return Controller(scenario)
+
+
+def serve(scenario: Scenario, udp: str, out: str | Path | None = None, *,
+          report: bool = True, on_ready=None) -> RunResult:
+    """Serve the controller of ``scenario`` over UDP at ``udp`` (HOST:PORT) for one session
+    (docs/serve.md), logged into the run folder ``out`` (default ``runs/<name>``); with
+    ``report``, its report.html. ``on_ready(service)`` is called once it listens."""
+    from cosim.service import serve as serve_session
+
+    result = serve_session(scenario, udp, out or default_out(scenario), on_ready=on_ready)
     if report:
         from reports import write_run_report
 

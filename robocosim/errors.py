@@ -79,3 +79,33 @@ class SspError(RobocosimError, ValueError):
     """An SSP system (its archive, SSD, parameter sets or the FMUs it wires) is malformed or
     cannot be run; the message names the element (component, connector, connection or
     parameter) and what was expected."""
+
+
+class ControllerError(RobocosimError, ValueError):
+    """A call of the controller step function (:mod:`cosim.service.controller`) with a bad
+    argument: a measurement vector of the wrong size, a non-finite time or value."""
+
+
+class ControllerStopped(RobocosimError, RuntimeError):
+    """The law refused a step (a non-finite command or estimate, a near-singular J_hat, a
+    divergence limit): the command is not given, and the controller steps no more until
+    reset, as a run ends there as diverged.
+
+    Attributes
+    ----------
+    status : int
+        The record status code (docs/step-contract.md; :data:`cosim.master.cycle.STATUS_NAMES`).
+    time : float
+        The time of the refused step (s).
+    """
+
+    exit_code = 1
+
+    def __init__(self, message: str, *, status: int, time: float):
+        super().__init__(message)
+        self.status, self.time = status, time
+
+
+class ServiceError(RobocosimError, OSError):
+    """The controller service cannot start: a malformed HOST:PORT, an address in use or one
+    this process may not bind."""

@@ -36,7 +36,8 @@ def test_every_scenario_key_and_gain_is_documented():
     from cosim.scenario import keys
 
     for table, prefix in ((keys.TOP, ""), (keys.PLANT, "plant."), (keys.INITIAL, "initial."),
-                          (keys.LIMITS, "limits.")):
+                          (keys.LIMITS, "limits."), (keys.REALTIME, "realtime."),
+                          (keys.SERVE, "serve.")):
         for key in table:
             assert f"| `{prefix}{key.name}` |" in text
     for spec in laws.LAWS.values():

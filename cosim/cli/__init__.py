@@ -26,8 +26,8 @@ def one_line(exc: RobocosimError) -> str:
     return text if isinstance(exc, BuildError) else text.translate(_ESCAPES)
 
 #: Subcommand modules, in the order ``robocosim --help`` lists them.
-SUBCOMMANDS = ("run", "paper", "sweep", "export", "scenarios", "scenario_show", "robot",
-               "inspect_fmu", "check", "build_fmus", "report", "analyze", "design")
+SUBCOMMANDS = ("run", "serve", "paper", "sweep", "export", "scenarios", "scenario_show",
+               "robot", "inspect_fmu", "check", "build_fmus", "report", "analyze", "design")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -50,7 +50,15 @@ def scenario_page() -> str:
     for kind, fields in trajectories.FIELDS.items():
         parts += [f"### trajectory.kind = \"{kind}\"\n", markdown(fields, "trajectory.")]
     parts += ["## [initial]\n", markdown(scenario_keys.INITIAL, "initial."),
-              "## [limits]\n", markdown(scenario_keys.LIMITS, "limits.")]
+              "## [limits]\n", markdown(scenario_keys.LIMITS, "limits."),
+              "## [realtime]\n",
+              "A paced run (`robocosim run --realtime [FACTOR]`; [real time](realtime.md)): "
+              "step k starts at the wall-clock deadline w_0 + k h / factor, and the time "
+              "series records each step's lateness and compute time.\n",
+              markdown(scenario_keys.REALTIME, "realtime."),
+              "## [serve]\n",
+              "The controller as a UDP service (`robocosim serve`; [the service](serve.md)).\n",
+              markdown(scenario_keys.SERVE, "serve.")]
     return "\n".join(parts)
 
 

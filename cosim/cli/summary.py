@@ -20,6 +20,11 @@ def one_line(result) -> str:
             f"{_mm(m['max_err_m'])} mm, RMS {_mm(m['rms_err_m'])} mm")
     if m.get("peak_abs_tau_Nm") is not None:
         text += f"; peak |tau| {m['peak_abs_tau_Nm']:.1f} N.m"
+    if m.get("realtime_factor") is not None:
+        text += (f"; paced x{m['realtime_factor']:g}: lateness p99 "
+                 f"{_num(m['lateness_p99_s'] and 1e3 * m['lateness_p99_s'], '{:.3f}')} ms, "
+                 f"max {_num(m['lateness_max_s'] and 1e3 * m['lateness_max_s'], '{:.3f}')} ms, "
+                 f"{m['overruns']} overruns")
     if m["status"] != "ok":
         when = stopped_at(m)
         text += f" ({m['message']}" + (f" at t = {when:.3f} s)" if when is not None else ")")

@@ -114,6 +114,8 @@ SERVE: tuple[Key, ...] = (
         "on_silence command once, with status 16", "s", default=0.1),
     Key("on_silence", Text(("hold", "zero")), "the command sent on a timeout: hold the last "
         "one, or zero", default="zero"),
+    Key("end_after_s", Number(positive=True, maximum=86400.0), "a silence this long, once the "
+        "session has started, ends it as failed", "s", default=10.0),
 )
 
 LAW_NAME = Key("name", Text(tuple(laws.LAWS)), "the control law (its gains: below)")
