@@ -3,8 +3,8 @@ crafted broken archives, the hostile corpus of tests/cosim/fmu/hostile.py, and a
 folder of a test's own for extraction folders (``tmp``).
 
 Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s, StatefulArm,
-SleepAt05s, SpinAt05s, StallThenCrash) are the bundled plant with another config.h or
-model.c; they get fmus/Planar2R/variables.toml copied beside them here, in a temporary
+SleepAt05s, SpinAt05s, StallThenCrash, SlowStepAt05s) are the bundled plant with another
+config.h or model.c; they get fmus/Planar2R/variables.toml copied beside them here, in a temporary
 folder. Their C sources reach the plant's own files through the build's ``-I fmus/common``
 (``#include "../Planar2R/model.c"``).
 """
@@ -26,7 +26,7 @@ VENDOR_PORTS = MODELS_DIR / "VendorArm" / "ports.toml"
 #: Test model -> the FMI version it is built for.
 MODELS = {"VendorArm": "3.0", "Planar2RME": "2.0", "ErrorAt1s": "2.0", "CrashAt05s": "2.0",
           "StatefulArm": "2.0", "SleepAt05s": "2.0", "SpinAt05s": "2.0",
-          "StallThenCrash": "2.0", "Gain": "2.0"}
+          "StallThenCrash": "2.0", "Gain": "2.0", "SlowStepAt05s": "2.0"}
 
 
 @pytest.fixture(scope="session")
