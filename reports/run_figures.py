@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from reports import plotly_spec as ps
-from reports import series
+from reports import series, timing_figures
 from reports.loading import RunData
 from reports.page import Figures
 from robocosim.runfolder import stopped_at
@@ -162,11 +162,12 @@ def sections(run: RunData, data, figs: Figures) -> list[dict]:
     """The figure sections of a run report, in page order (``data`` from :func:`read`)."""
     errors = error_figures(run, data, figs)
     command = command_figure(run, data, figs)
+    timing = timing_figures.figures(run, figs)      # paced runs and served sessions
     estimates = [f for f in (estimate_figure(run, data, figs, "d"),
                              estimate_figure(run, data, figs, "k")) if f]
     return [
         {"anchor": "tracking", "title": "Tracking error and command", "intro": "",
-         "figures": [errors[0], command, errors[1]]},
+         "figures": [errors[0], command, *timing, errors[1]]},
         {"anchor": "estimates", "title": "Parameter estimates and diagnostics", "intro": "",
          "figures": [*estimates, *diagnostic_figures(run, data, figs)]},
     ]

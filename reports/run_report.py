@@ -40,6 +40,26 @@ METRICS = {
     "step_s": ("num", "s", "communication step h"),
     "duration_s": ("num", "s", "scheduled duration"),
     "wall_s": ("num", "s", "wall-clock time of the simulation loop"),
+    "realtime_factor": ("num", "", "paced run: simulated seconds per wall-clock second"),
+    "wall_period_s": ("num", "s", "paced run: wall-clock time between two deadlines"),
+    "overrun_policy": ("text", "", "paced run: what overruns do (continue, or fail after N "
+                                   "in a row)"),
+    "lateness_p50_s": ("num", "s", "paced run: median lateness of a step's start against "
+                                   "its deadline"),
+    "lateness_p99_s": ("num", "s", "paced run: 99th percentile of the lateness"),
+    "lateness_max_s": ("num", "s", "paced run: largest lateness"),
+    "compute_p50_s": ("num", "s", "median compute time of a step (paced) or an exchange "
+                                  "(served)"),
+    "compute_p99_s": ("num", "s", "99th percentile of the compute time"),
+    "compute_max_s": ("num", "s", "largest compute time"),
+    "overruns": ("num", "", "paced run: steps whose work ended after the next deadline"),
+    "overruns_max_in_row": ("num", "", "paced run: most overruns in a row"),
+    "fifo_priority": ("num", "", "paced run: SCHED_FIFO priority (0: the normal scheduler)"),
+    "requests_received": ("num", "", "served: datagrams received"),
+    "exchanges": ("num", "", "served: requests answered (rows)"),
+    "dropped": ("text", "", "served: requests dropped, by reason"),
+    "silences": ("num", "", "served: timeouts (serve.timeout_s without a request)"),
+    "longest_silence_s": ("num", "s", "served: longest time between two requests"),
 }
 SHOWN_ELSEWHERE = {"scenario", "law", "final_ahat_d", "final_ahat_k"}
 SUFFIX_UNITS = (("_Nm", "N·m"), ("_rad_s", "rad/s"), ("_m", "m"), ("_s", "s"))
@@ -85,14 +105,23 @@ def header_rows(run: RunData) -> list[tuple[str, str]]:
         ("Step, duration", f"h = {_fmt(sc.get('step'))} s, {_fmt(sc.get('duration'))} s from "
                            f"t0 = {_fmt(sc.get('start_time', 0.0))} s"),
         ("Loop order", man.get("step_order", "-")),
-        ("Plant FMU", f"{fmu.get('name', '-')} (model {fmu.get('model_name', '-')}, FMI "
-                      f"{fmu.get('fmi_version', '-')}, {fmu.get('interface', '-')})"),
-        ("FMU SHA-256", fmu.get("sha256", "-")),
+        *_plant_rows(man, fmu),
         ("Status", run.status), ("Created (UTC)", man.get("created_utc", "-")),
         ("Packages", pkgs or "-"),
         ("Platform", f"Python {plat.get('python', '-')} on {plat.get('system', '-')} "
                      f"{plat.get('machine', '')}".strip()),
     ]
+
+
+def _plant_rows(man: dict, fmu: dict) -> list[tuple[str, str]]:
+    service = man.get("service")
+    if service:                       # a served session: the plant is the client's
+        return [("Plant", f"the client's, served over UDP at {service.get('address', '-')} "
+                          f"(packet version {service.get('packet_version', '-')}; "
+                          f"docs/serve.md)")]
+    return [("Plant FMU", f"{fmu.get('name', '-')} (model {fmu.get('model_name', '-')}, FMI "
+                          f"{fmu.get('fmi_version', '-')}, {fmu.get('interface', '-')})"),
+            ("FMU SHA-256", fmu.get("sha256", "-"))]
 
 
 def gain_rows(run: RunData) -> list[tuple[str, str]]:
