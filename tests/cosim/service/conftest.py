@@ -13,11 +13,11 @@ Y = ["q1", "q2", "qd1", "qd2", "x1", "x2", "xd1", "xd2"]
 
 @pytest.fixture(scope="session")
 def reference_runs(tmp_path_factory):
-    """(scenario name, overrides as a tuple of items) -> robocosim's run of it (no report)."""
+    """(scenario name, overrides) -> robocosim's run of it (no report)."""
     root, cache = tmp_path_factory.mktemp("reference-runs"), {}
 
     def get(name: str = "controller1", **overrides):
-        key = (name, tuple(sorted(overrides.items())))
+        key = (name, repr(sorted(overrides.items())))
         if key not in cache:
             folder = root / f"{name}-{len(cache)}"
             cache[key] = api.run(api.load_scenario(name, overrides), folder, report=False)
