@@ -76,28 +76,29 @@ def check(scenario) -> None:
     pacing = Pacing.of(scenario)
     if pacing is None or pacing.fifo_priority == 0:
         return
-    with _Fifo(pacing.fifo_priority, scenario.source):
+    with Fifo(pacing.fifo_priority, scenario.source):
         pass
 
 
-class _Fifo:
-    """SCHED_FIFO at ``priority`` for this thread while inside; the previous policy after."""
+class Fifo:
+    """SCHED_FIFO at ``priority`` for this thread while inside; the previous policy after
+    (nothing for priority 0). ``key`` names the scenario key in a refusal."""
 
-    def __init__(self, priority: int, source: str = "realtime"):
-        self.priority, self.source, self.saved = priority, source, None
+    def __init__(self, priority: int, source: str = "realtime", key: str = "realtime"):
+        self.priority, self.source, self.key, self.saved = priority, source, key, None
 
     def __enter__(self):
         if self.priority == 0:
             return self
         if not hasattr(os, "sched_setscheduler"):
-            raise ScenarioError(f"{self.source}: realtime.fifo_priority: SCHED_FIFO is not "
+            raise ScenarioError(f"{self.source}: {self.key}.fifo_priority: SCHED_FIFO is not "
                                 f"available on this system; expected 0")
         self.saved = (os.sched_getscheduler(0), os.sched_getparam(0))
         try:
             os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.priority))
         except OSError as exc:
             self.saved = None
-            raise ScenarioError(f"{self.source}: realtime.fifo_priority = {self.priority}: "
+            raise ScenarioError(f"{self.source}: {self.key}.fifo_priority = {self.priority}: "
                                 f"SCHED_FIFO refused ({exc.strerror}; it needs CAP_SYS_NICE "
                                 f"or an rtprio limit); set it to 0") from None
         return self
@@ -223,7 +224,7 @@ class PacedBlocks:
         self.timing = Timing(pacing, self.clock.period)
         self.column = loop.rec.columns.index("lateness")     # then "compute"
         self.failure: tuple[str, float] | None = None
-        self._fifo = _Fifo(pacing.fifo_priority)
+        self._fifo = Fifo(pacing.fifo_priority)
 
     @staticmethod
     def of(scenario, loop) -> "PacedBlocks | None":

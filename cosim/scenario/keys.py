@@ -116,6 +116,9 @@ SERVE: tuple[Key, ...] = (
         "one, or zero", default="zero"),
     Key("end_after_s", Number(positive=True, maximum=86400.0), "a silence this long, once the "
         "session has started, ends it as failed", "s", default=10.0),
+    Key("fifo_priority", Number(integer=True, minimum=0, maximum=99), "serve under "
+        "SCHED_FIFO at this priority (Linux; needs CAP_SYS_NICE, refused otherwise); 0: the "
+        "normal scheduler", default=0),
 )
 
 LAW_NAME = Key("name", Text(tuple(laws.LAWS)), "the control law (its gains: below)")

@@ -28,6 +28,9 @@ from robocosim.errors import ControllerError, ControllerStopped
 
 #: ``law(rec, row) -> status``: one step on row ``row`` of the record ``rec``.
 Law = Callable[[np.ndarray, int], int]
+#: Rows of the reference sampled at once on the scenario's grid t_0 + k h (a run samples it
+#: in blocks too; each row is the same, however many are sampled together).
+REFERENCE_ROWS = 512
 
 
 def sizes(scenario: Scenario) -> tuple[int, int, int]:
@@ -84,6 +87,7 @@ class Controller:
         self._y = np.zeros(self.n_y)
         self._u = np.zeros(self.n_u)
         self._row = np.zeros((1, width))
+        self._reference, self._reference_first = None, -1
         self._conv = self._conversions(np.inf)
         self._law = bind_law(scenario, self._conv, self.theta, self._next, self._y, self._u,
                              self._row)
@@ -142,7 +146,7 @@ class Controller:
         out = rec[row]
         out[0] = self.steps
         out[1] = t
-        out[lay.r:lay.u] = self.scenario.trajectory.sample(np.array([t]))[0]
+        out[lay.r:lay.u] = self.reference(t)
         self._y[:] = y
         status = self._law(rec, row)
         if status:
@@ -153,6 +157,20 @@ class Controller:
             return status
         self.steps += 1
         return 0
+
+    def reference(self, t: float) -> np.ndarray:
+        """r(t) = [x_d, xd_d, xdd_d], sampled as the master samples it: on the scenario's
+        grid t_0 + k h from rows sampled :data:`REFERENCE_ROWS` at a time, elsewhere alone."""
+        sc = self.scenario
+        k = round((t - sc.start_time) / sc.step)
+        if not (0 <= k < 2**52 and sc.start_time + k * sc.step == t):
+            return sc.trajectory.sample(np.array([t]))[0]
+        first = k - k % REFERENCE_ROWS
+        if first != self._reference_first:
+            grid = sc.start_time + (first + np.arange(REFERENCE_ROWS)) * sc.step
+            self._reference = sc.trajectory.sample(grid)
+            self._reference_first = first
+        return self._reference[k - first]
 
     @property
     def command(self) -> np.ndarray:

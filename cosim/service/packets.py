@@ -22,6 +22,7 @@ malformed: :func:`problem` names which, and the service counts and drops it.
 
 from __future__ import annotations
 
+import math
 import struct
 
 import numpy as np
@@ -51,28 +52,38 @@ def reply_size(n_u: int) -> int:
     return HEADER.size + 8 * n_u + STATUS.size
 
 
+class Requests:
+    """Reading the requests of a service whose y has ``n_y`` entries."""
+
+    def __init__(self, n_y: int):
+        self.n_y, self.size = n_y, request_size(n_y)
+        self.layout = struct.Struct(f"<4sHHQ{n_y + 1}d")
+
+    def read(self, data, nbytes: int) -> tuple[str | None, int, float, tuple]:
+        """(why it is malformed or None, sequence number, t, y) of ``data[:nbytes]``."""
+        if nbytes != self.size:
+            return "size", 0, 0.0, ()
+        magic, version, kind, seq, t, *y = self.layout.unpack_from(data)
+        if magic != MAGIC:
+            return "magic", seq, t, ()
+        if version != VERSION:
+            return "version", seq, t, ()
+        if kind != MEASUREMENT:
+            return "kind", seq, t, ()
+        if not (math.isfinite(t) and all(map(math.isfinite, y))):
+            return "non_finite", seq, t, ()
+        return None, seq, t, y
+
+
 def problem(data, nbytes: int, n_y: int) -> str | None:
     """Why the request in ``data[:nbytes]`` is malformed (one of :data:`REASONS`), or None."""
-    if nbytes != request_size(n_y):
-        return "size"
-    magic, version, kind, _ = HEADER.unpack_from(data)
-    if magic != MAGIC:
-        return "magic"
-    if version != VERSION:
-        return "version"
-    if kind != MEASUREMENT:
-        return "kind"
-    values = np.frombuffer(data, "<f8", n_y + 1, HEADER.size)
-    if not np.isfinite(values).all():
-        return "non_finite"
-    return None
+    return Requests(n_y).read(data, nbytes)[0]
 
 
 def read_request(data, n_y: int) -> tuple[int, float, np.ndarray]:
-    """(sequence number, t, y) of a well-formed request; y is a copy."""
-    seq = HEADER.unpack_from(data)[3]
-    (t,) = TIME.unpack_from(data, HEADER.size)
-    return seq, t, np.frombuffer(data, "<f8", n_y, HEADER.size + TIME.size).copy()
+    """(sequence number, t, y) of a well-formed request."""
+    _, seq, t, y = Requests(n_y).read(data, request_size(n_y))
+    return seq, t, np.array(y)
 
 
 def request(seq: int, t: float, y) -> bytes:

@@ -24,6 +24,7 @@ import numpy as np
 
 from cosim.master import RunResult
 from cosim.master import cycle as cyc
+from cosim.master.pacing import Fifo
 from cosim.scenario import Scenario
 from cosim.scenario import keys as scenario_keys
 from cosim.scenario.resolve import origin_of
@@ -42,13 +43,14 @@ class Options:
     timeout_s: float
     on_silence: str
     end_after_s: float
+    fifo_priority: int = 0
 
     @staticmethod
     def of(scenario: Scenario) -> "Options":
         table = {k.name: k.default for k in scenario_keys.SERVE}
         table.update(scenario.data.get("serve") or {})
         opts = Options(float(table["timeout_s"]), table["on_silence"],
-                       float(table["end_after_s"]))
+                       float(table["end_after_s"]), int(table["fifo_priority"]))
         if not opts.end_after_s > opts.timeout_s:
             where = origin_of(scenario, ("serve.end_after_s", "serve.timeout_s"))
             raise ScenarioError(f"{where}: serve.end_after_s: expected more than "
@@ -73,6 +75,7 @@ class Service:
                      "end_after_s": self.opts.end_after_s}
         self.session = Session(scenario, out, self.info)
         self.buffer = bytearray(DATAGRAM)
+        self.requests = packets.Requests(ctrl.n_y)
         self.reply = packets.Reply(ctrl.n_u)
         self.zero = np.zeros(ctrl.n_u)
         self.held = np.zeros(ctrl.n_u)
@@ -86,7 +89,8 @@ class Service:
         """Serve the session to its end; write its metrics; return the result."""
         wall0 = time.perf_counter()
         try:
-            end = self._serve()
+            with Fifo(self.opts.fifo_priority, self.sc.source, "serve"):
+                end = self._serve()
         except KeyboardInterrupt as exc:
             end = ("failed", str(exc) or "interrupted by the user", self.last_t, None)
         metrics = self.session.finish(self.ctrl, *end, wall_s=time.perf_counter() - wall0)
@@ -94,7 +98,7 @@ class Service:
 
     def _serve(self) -> tuple[str, str | None, float | None, float | None]:
         """(status, message, stopped at, diverged at) once the session is over."""
-        sock, now, s, n_y = self.sock, time.monotonic, self.session, self.ctrl.n_y
+        sock, now, s, read = self.sock, time.monotonic, self.session, self.requests.read
         origin = heard = None
         warned = False
         flush_at = now() + s.flush_s
@@ -120,11 +124,10 @@ class Service:
             if self.client is not None and sender != self.client:
                 s.drop("foreign", since, sender)
                 continue
-            reason = packets.problem(self.buffer, nbytes, n_y)
+            reason, seq, t, y = read(self.buffer, nbytes)
             if reason is not None:
                 s.drop(reason, since, sender)
                 continue
-            seq, t, y = packets.read_request(self.buffer, n_y)
             if self.last_seq is not None and seq <= self.last_seq:
                 s.drop("duplicate" if seq == self.last_seq else "out_of_order", since, sender)
                 continue
@@ -183,7 +186,9 @@ def serve(scenario: Scenario, udp: str, out: str | Path, *,
     the socket is bound and the folder prepared (the CLI prints the address then).
     """
     host, port = address.parse(udp, label)
-    Options.of(scenario)
+    opts = Options.of(scenario)
+    with Fifo(opts.fifo_priority, scenario.source, "serve"):   # refused before anything
+        pass
     ctrl = Controller(scenario)
     sock = address.bind(host, port, label)
     try:

@@ -95,3 +95,11 @@ def test_sizes_come_from_the_record_layout_of_the_model():
     assert (n_y, n_u) == (2 * sc.model.n + 2 * len(sc.model.task_names), sc.model.n)
     from cosim.master import columns
     assert width == len(columns(sc))
+
+
+@pytest.mark.parametrize("t", [0.0, 0.005 * 511, 0.005 * 512, 0.005 * 70001, 0.0012345, -0.3,
+                               1e300])
+def test_the_reference_is_the_trajectory_sampled_at_t_on_and_off_the_grid(t):
+    sc = api.load_scenario("controller1")
+    ctrl = Controller(sc)
+    np.testing.assert_array_equal(ctrl.reference(t), sc.trajectory.sample(np.array([t]))[0])

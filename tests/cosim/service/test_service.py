@@ -233,3 +233,16 @@ def test_bad_serve_keys_raise_scenario_errors_in_the_api(tmp_path):
     sc = api.load_scenario("controller1", {"serve.timeout_s": 1.0, "serve.end_after_s": 1.0})
     with pytest.raises(ScenarioError, match="serve.end_after_s"):
         serve(sc, "127.0.0.1:0", tmp_path / "s")
+
+
+def test_serving_under_sched_fifo_without_the_privilege_is_refused(tmp_path, monkeypatch):
+    from cosim.master import pacing
+
+    def refuse(pid, policy, param):
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(pacing.os, "sched_setscheduler", refuse)
+    sc = api.load_scenario("controller1", {"serve.fifo_priority": 5})
+    with pytest.raises(ScenarioError, match=r"serve.fifo_priority = 5: SCHED_FIFO refused"):
+        serve(sc, "127.0.0.1:0", tmp_path / "s")
+    assert not (tmp_path / "s").exists()
