@@ -88,7 +88,7 @@ LIMITS: tuple[Key, ...] = (
 
 #: Keys of [realtime] (:mod:`cosim.master.pacing`): step k starts at the wall-clock deadline
 #: t_wall0 + k h / factor; an overrun is a step whose work ends after the next deadline.
-REALTIME_FACTOR = Key("factor", Number(positive=True, maximum=1000.0), "simulated seconds "
+REALTIME_FACTOR = Key("factor", Number(minimum=0.001, maximum=1000.0), "simulated seconds "
                       "per wall-clock second: 1 real time, 0.5 half speed (--realtime "
                       "[FACTOR]); absent: the run is not paced", "1", default=None,
                       default_text="none (not paced)")

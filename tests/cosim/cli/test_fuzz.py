@@ -39,7 +39,9 @@ SCENARIO_KEYS = ("name", "description", "robot", "duration", "step", "start_time
                  "law.K", "law.alpha", "law.Gamma_k", "trajectory", "trajectory.kind",
                  "trajectory.radius", "trajectory.center", "trajectory.omega", "initial",
                  "initial.q", "initial.qd", "initial.ahat_k", "initial.ahat_d", "limits",
-                 "limits.max_task_error_m", "limits.max_abs_command", "surprise",
+                 "limits.max_task_error_m", "limits.max_abs_command", "realtime",
+                 "realtime.spin_s", "realtime.on_overrun", "realtime.max_overruns_in_row",
+                 "serve", "serve.timeout_s", "serve.on_silence", "surprise",
                  "plant.surprise", "law.surprise")
 PORTMAP_KEYS = ("description", "signals", "signals.tau", "signals.tau.variables",
                 "signals.q.variables", "signals.q.scale", "signals.q.offset", "signals.x.unit",

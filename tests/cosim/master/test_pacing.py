@@ -136,8 +136,9 @@ def test_the_fail_policy_stops_the_run_as_failed_at_the_overrun(test_fmus, tmp_p
 
 
 @pytest.mark.parametrize("key, value, message", [
-    ("realtime.factor", 0, "realtime.factor: expected a number in (0, 1000], got 0"),
-    ("realtime.factor", -1.0, "expected a number in (0, 1000], got -1.0"),
+    ("realtime.factor", 0, "realtime.factor: expected a number in [0.001, 1000], got 0"),
+    ("realtime.factor", -1.0, "expected a number in [0.001, 1000], got -1.0"),
+    ("realtime.factor", 1e-9, "expected a number in [0.001, 1000], got 1e-09"),
     ("realtime.factor", float("nan"), "got nan"),
     ("realtime.factor", float("inf"), "got inf"),
     ("realtime.factor", 1e4, "got 10000.0"),
