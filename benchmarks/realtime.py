@@ -5,7 +5,8 @@
   compute time; idle, and with one core loaded by a busy loop in another process.
 - The controller service's round trip over loopback (`robocosim serve` in one process, the
   docs' fmpy client, docs/examples/serve_client.py, in another): p50 and p99 over N exchanges
-  back to back, and over the same client stepping in real time at 5 ms.
+  back to back, and over the same client stepping in real time at 5 ms. With --fifo P, each
+  is measured again with the paced loop, the service and the client under SCHED_FIFO P.
 
 Targets (issue 23): p99 lateness under 1 ms and no overruns idle; p99 round trip under
 200 us. Nothing is asserted: the machine is shared. Each figure is printed with the load
@@ -94,9 +95,12 @@ def round_trip(exchanges: int, realtime: bool, fifo: int = 0) -> dict:
                                 stdout=subprocess.PIPE, text=True)
         try:
             port = int(re.search(r"udp 127\.0\.0\.1:(\d+)", proc.stdout.readline()).group(1))
+            from cosim.master.pacing import Fifo
+
             before = _load()
-            _, misses, rtts = client.run(("127.0.0.1", port), str(ensure_bundled("2.0")),
-                                         exchanges, realtime)
+            with Fifo(fifo, "benchmarks.realtime", "--fifo"):
+                _, misses, rtts = client.run(("127.0.0.1", port), str(ensure_bundled("2.0")),
+                                             exchanges, realtime)
             after = _load()
             proc.wait(60)
             with open(Path(tmp) / "s" / "metrics.json") as fh:
