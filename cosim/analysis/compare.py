@@ -49,6 +49,12 @@ def load_run_scenario(folder: runfolder.RunFolder, overrides=None) -> Scenario:
     """The run's resolved scenario, its plant and port map located through the manifest."""
     data, fmu = folder.scenario, folder.manifest["fmu"]
     fixed = {}
+    plant = data.get("plant", {})
+    if fmu is None and (plant.get("fmu", "bundled"), plant.get("ports", "bundled")) != (
+            "bundled", "bundled"):
+        raise ScenarioError(f"{folder.path}: a served session (robocosim serve) of a scenario "
+                            f"with its own plant FMU; its manifest names no FMU to rerun: "
+                            f"analyze the scenario file instead")
     if data.get("plant", {}).get("fmu", "bundled") != "bundled":
         fixed["plant.fmu"] = fmu["path"]
     if data.get("plant", {}).get("ports", "bundled") != "bundled":

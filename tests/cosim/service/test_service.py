@@ -246,3 +246,19 @@ def test_serving_under_sched_fifo_without_the_privilege_is_refused(tmp_path, mon
     with pytest.raises(ScenarioError, match=r"serve.fifo_priority = 5: SCHED_FIFO refused"):
         serve(sc, "127.0.0.1:0", tmp_path / "s")
     assert not (tmp_path / "s").exists()
+
+
+def test_analyze_refuses_a_served_session_of_a_vendor_plant_with_one_line(measured, tmp_path,
+                                                                         capsys):
+    from robocosim import runfolder
+
+    t, y = measured
+    with Served(api.load_scenario("controller1", QUICK), tmp_path / "s") as s:
+        s.client.ask(0, t[0], y[0])
+        result = s.finish()
+    scenario = result.folder / "scenario.toml"
+    scenario.write_text(scenario.read_text().replace('fmu = "bundled"', 'fmu = "vendor.fmu"'))
+    assert runfolder.RunFolder(result.folder).manifest["fmu"] is None
+    assert main(["analyze", str(result.folder)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "a served session" in err and err.count("\n") == 1
