@@ -21,6 +21,7 @@ import importlib.util
 import json
 import os
 import re
+import selectors
 import subprocess
 import sys
 import tempfile
@@ -80,6 +81,15 @@ def _example():
     return module
 
 
+def _first_line(proc, timeout: float = 120.0) -> str:
+    """The first line the service prints (its address), waiting at most ``timeout``."""
+    with selectors.DefaultSelector() as sel:
+        sel.register(proc.stdout, selectors.EVENT_READ)
+        if not sel.select(timeout):
+            raise RuntimeError(f"robocosim serve printed nothing in {timeout} s")
+    return proc.stdout.readline()
+
+
 def round_trip(exchanges: int, realtime: bool, fifo: int = 0) -> dict:
     """p50 and p99 round trip (us) of the docs' client against `robocosim serve` on
     127.0.0.1, for ``exchanges`` steps of the bundled plant."""
@@ -94,7 +104,7 @@ def round_trip(exchanges: int, realtime: bool, fifo: int = 0) -> dict:
         proc = subprocess.Popen([*argv, "--out", str(Path(tmp) / "s")],
                                 stdout=subprocess.PIPE, text=True)
         try:
-            port = int(re.search(r"udp 127\.0\.0\.1:(\d+)", proc.stdout.readline()).group(1))
+            port = int(re.search(r"udp 127\.0\.0\.1:(\d+)", _first_line(proc)).group(1))
             from cosim.master.pacing import Fifo
 
             before = _load()
