@@ -33,10 +33,15 @@ Law = Callable[[np.ndarray, int], int]
 REFERENCE_ROWS = 512
 
 
+def layout_of(scenario: Scenario) -> cyc.Layout:
+    """The record layout of the scenario's runs (:func:`cosim.master.cycle.layout`)."""
+    return cyc.layout(scenario.model.n, scenario.theta0.size)
+
+
 def sizes(scenario: Scenario) -> tuple[int, int, int]:
     """(entries of y, entries of u, columns of a record row), from the record layout of the
     scenario's model (y = [q, qd, x, xd]: 2 n joint values and 2 m task values)."""
-    lay = cyc.layout(scenario.model.n, scenario.theta0.size)
+    lay = layout_of(scenario)
     return lay.r - lay.y, lay.theta - lay.u, lay.status + 1
 
 
@@ -80,7 +85,7 @@ class Controller:
     def __init__(self, scenario: Scenario):
         self.scenario = scenario
         self.n_y, self.n_u, width = sizes(scenario)
-        self.layout = cyc.layout(scenario.model.n, scenario.theta0.size)
+        self.layout = layout_of(scenario)
         self.n, self.m = scenario.model.n, (self.n_y - 2 * scenario.model.n) // 2
         self.theta = np.empty(scenario.theta0.size)
         self._next = np.empty_like(self.theta)

@@ -15,13 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from cosim.master import budget
-from cosim.master import cycle as cyc
 from cosim.master.loop import BLOCK_ROWS, FLUSH_SECONDS, INCOMPLETE, columns
 from cosim.master.metrics import MetricsAccumulator
 from cosim.master.pacing import Histogram
 from cosim.master.recorder import Recorder
 from cosim.scenario import Scenario
 from cosim.service import packets
+from cosim.service.controller import layout_of
 from robocosim import runfolder
 
 #: Time-series columns of a served session, after the run's (name -> unit).
@@ -67,8 +67,7 @@ class Session:
         runfolder.write_json(self.folder / runfolder.MARKER, self.described)
         runfolder.write_json(self.folder / "metrics.json", INCOMPLETE)
         self.recorder = Recorder(self.folder / "timeseries", self.cols, BLOCK_ROWS)
-        n = scenario.model.n
-        self.acc = MetricsAccumulator(cyc.layout(n, scenario.theta0.size), n,
+        self.acc = MetricsAccumulator(layout_of(scenario), scenario.model.n,
                                       scenario.data["error_window"],
                                       scenario.law.command == "torque")
         self.seq_col = list(self.cols).index("seq")
