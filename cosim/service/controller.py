@@ -167,9 +167,11 @@ class Controller:
         """r(t) = [x_d, xd_d, xdd_d], sampled as the master samples it: on the scenario's
         grid t_0 + k h from rows sampled :data:`REFERENCE_ROWS` at a time, elsewhere alone."""
         sc = self.scenario
-        k = round((t - sc.start_time) / sc.step)
-        if not (0 <= k < 2**52 and sc.start_time + k * sc.step == t):
-            return sc.trajectory.sample(np.array([t]))[0]
+        steps = (t - sc.start_time) / sc.step
+        k = round(steps) if 0.0 <= steps < 2.0**52 else -1
+        if k < 0 or sc.start_time + k * sc.step != t:
+            with np.errstate(all="ignore"):         # a t of 1e308 gives nan, said by status
+                return sc.trajectory.sample(np.array([t]))[0]
         first = k - k % REFERENCE_ROWS
         if first != self._reference_first:
             grid = sc.start_time + (first + np.arange(REFERENCE_ROWS)) * sc.step

@@ -98,7 +98,7 @@ def test_sizes_come_from_the_record_layout_of_the_model():
 
 
 @pytest.mark.parametrize("t", [0.0, 0.005 * 511, 0.005 * 512, 0.005 * 70001, 0.0012345, -0.3,
-                               1e300])
+                               -0.0, 1e300, 1.7e308, -1.7e308, 2.0**60 * 0.005])
 def test_the_reference_is_the_trajectory_sampled_at_t_on_and_off_the_grid(t):
     sc = api.load_scenario("controller1")
     ctrl = Controller(sc)

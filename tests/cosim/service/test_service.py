@@ -262,3 +262,15 @@ def test_analyze_refuses_a_served_session_of_a_vendor_plant_with_one_line(measur
     assert main(["analyze", str(result.folder)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and "a served session" in err and err.count("\n") == 1
+
+
+def test_a_time_too_large_for_the_reference_ends_the_session_as_diverged_not_a_crash(
+        measured, tmp_path):
+    t, y = measured
+    with Served(api.load_scenario("controller1", QUICK), tmp_path / "s") as s:
+        assert s.client.ask(0, t[0], y[0])[2] == 0
+        seq, u, status = s.client.ask(1, 1.7e308, y[1])
+        result = s.finish()
+    assert (seq, status) == (1, 1) and np.array_equal(u, np.zeros(2))
+    assert result.status == "diverged"
+    assert result.metrics["message"] == "non-finite command or estimate"
