@@ -102,4 +102,6 @@ def test_sizes_come_from_the_record_layout_of_the_model():
 def test_the_reference_is_the_trajectory_sampled_at_t_on_and_off_the_grid(t):
     sc = api.load_scenario("controller1")
     ctrl = Controller(sc)
-    np.testing.assert_array_equal(ctrl.reference(t), sc.trajectory.sample(np.array([t]))[0])
+    with np.errstate(all="ignore"):                # 1.7e308: nan, as in the trajectory
+        want = sc.trajectory.sample(np.array([t]))[0]
+    np.testing.assert_array_equal(ctrl.reference(t), want)
