@@ -72,7 +72,8 @@ class Service:
                      "request_bytes": packets.request_size(ctrl.n_y),
                      "reply_bytes": packets.reply_size(ctrl.n_u),
                      "timeout_s": self.opts.timeout_s, "on_silence": self.opts.on_silence,
-                     "end_after_s": self.opts.end_after_s}
+                     "end_after_s": self.opts.end_after_s,
+                     "fifo_priority": self.opts.fifo_priority}
         self.session = Session(scenario, out, self.info)
         self.buffer = bytearray(DATAGRAM)
         self.requests = packets.Requests(ctrl.n_y)
@@ -107,7 +108,8 @@ class Service:
                 sock.settimeout(None)
             else:
                 limit = self.opts.end_after_s if warned else self.opts.timeout_s
-                sock.settimeout(max(heard + limit - now(), 0.0))
+                # a timeout of 0 would make the socket non-blocking: at least a microsecond
+                sock.settimeout(max(heard + limit - now(), 1e-6))
             try:
                 nbytes, sender = sock.recvfrom_into(self.buffer)
             except ConnectionRefusedError:   # an ICMP error about an earlier reply
