@@ -176,3 +176,24 @@ def test_fifo_priority_without_the_privilege_is_refused_before_anything_is_writt
                                             r"refused \(Operation not permitted"):
         api.run(sc, tmp_path / "run")
     assert not (tmp_path / "run").exists()
+
+
+def test_a_step_ending_exactly_at_the_next_deadline_is_not_an_overrun():
+    timing = pacing.Timing(pacing.Pacing(1.0, 0.0, "fail", 1), 0.005)
+    assert timing.step_ended(0.010, 0.010) is False and timing.overruns == 0
+    assert timing.step_ended(0.010 + 1e-12, 0.010) is True and timing.overruns == 1
+
+
+@pytest.mark.parametrize("key, at, past", [
+    ("realtime.factor", 0.001, 0.000999),
+    ("realtime.factor", 1000.0, 1000.001),
+    ("realtime.spin_s", 0.0, -1e-9),
+    ("realtime.spin_s", 0.1, 0.1001),
+    ("realtime.max_overruns_in_row", 1, 0),
+    ("realtime.fifo_priority", 99, 100),
+    ("realtime.fifo_priority", 0, -1),
+])
+def test_each_realtime_bound_is_accepted_at_its_value_and_refused_past_it(key, at, past):
+    assert api.load_scenario("controller1", {key: at}).data["realtime"][key.split(".")[1]] == at
+    with pytest.raises(ScenarioError, match=key.replace(".", r"\.") + ": expected"):
+        api.load_scenario("controller1", {key: past})

@@ -274,3 +274,25 @@ def test_a_time_too_large_for_the_reference_ends_the_session_as_diverged_not_a_c
     assert (seq, status) == (1, 1) and np.array_equal(u, np.zeros(2))
     assert result.status == "diverged"
     assert result.metrics["message"] == "non-finite command or estimate"
+
+
+@pytest.mark.parametrize("key, at, past", [
+    ("serve.timeout_s", 3600.0, 3600.001),
+    ("serve.end_after_s", 86400.0, 86400.001),
+    ("serve.fifo_priority", 99, 100),
+    ("serve.fifo_priority", 0, -1),
+])
+def test_each_serve_bound_is_accepted_at_its_value_and_refused_past_it(key, at, past):
+    assert api.load_scenario("controller1", {key: at}).data["serve"][key.split(".")[1]] == at
+    with pytest.raises(ScenarioError, match=key.replace(".", r"\.") + ": expected"):
+        api.load_scenario("controller1", {key: past})
+
+
+@pytest.mark.parametrize("udp, want", [("127.0.0.1:0", ("127.0.0.1", 0)),
+                                       ("127.0.0.1:65535", ("127.0.0.1", 65535)),
+                                       ("localhost:9000", ("127.0.0.1", 9000)),
+                                       ("0.0.0.0:1", ("0.0.0.0", 1))])
+def test_addresses_at_the_bounds_are_accepted(udp, want):
+    from cosim.service import address
+
+    assert address.parse(udp) == want
