@@ -32,6 +32,18 @@ def test_the_step_function_gives_the_runs_commands_and_rows_to_the_bit(name, com
     np.testing.assert_array_equal(commands, df[command].to_numpy())
     np.testing.assert_array_equal(rows, df.to_numpy())
     assert ctrl.steps == len(df)
+    assert ctrl.task_limit[0] == reference_runs(name).metrics["max_task_error_m"]
+
+
+def test_the_task_error_limit_is_taken_from_the_x_of_the_first_y(reference_runs):
+    df = reference_runs("controller1").timeseries()
+    ctrl = Controller(api.load_scenario("controller1"))
+    y = df[Y].to_numpy()[0].copy()
+    y[4:6] += (2.0, 0.0)                  # 2 m off: the default limit is 5 x that error
+    ctrl.step(0.0, y)
+    error = np.linalg.norm(y[4:6] - ctrl.reference(0.0)[:2])
+    assert error > 1.9
+    assert ctrl.task_limit == (5 * error, f"5 x the initial error, {error:.3g} m")
 
 
 def test_reset_starts_the_same_sequence_again(reference_runs):
