@@ -22,7 +22,7 @@ def main(argv=None) -> int:
     number, repeat = (2000, 5) if args.quick else (20000, 15)
     hour = 600.0 if args.quick else 3600.0
 
-    from fmus.build import ensure_bundled
+    from fmus.bundled import ensure_bundled
 
     fmu = ensure_bundled("2.0")
     fig: dict = {}

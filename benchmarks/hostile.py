@@ -38,7 +38,7 @@ def measure(path: Path) -> dict:
 
 
 def main() -> int:
-    from fmus.build import ensure_bundled
+    from fmus.bundled import ensure_bundled
     from tests.cosim.fmu import hostile
 
     good = ensure_bundled("2.0")

@@ -93,7 +93,7 @@ def _first_line(proc, timeout: float = 120.0) -> str:
 def round_trip(exchanges: int, realtime: bool, fifo: int = 0) -> dict:
     """p50 and p99 round trip (us) of the docs' client against `robocosim serve` on
     127.0.0.1, for ``exchanges`` steps of the bundled plant."""
-    from fmus.build import ensure_bundled
+    from fmus.bundled import ensure_bundled
 
     client, h = _example(), 0.005
     seconds = exchanges * h

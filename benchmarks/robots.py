@@ -128,7 +128,8 @@ def law_step(robot, number: int, repeat: int) -> float:
 
 def plant_steps(number: int, repeat: int) -> dict[str, float]:
     """Raw fmpy stepping of the generated bundled plant and of the hand-written one (us)."""
-    from fmus.build import build_fmu, ensure_bundled
+    from fmus.build import build_fmu
+    from fmus.bundled import ensure_bundled
 
     with tempfile.TemporaryDirectory() as tmp:
         hand = build_fmu(ROOT / "tests" / "fmus" / "models" / "Planar2RHand", tmp, "2.0")

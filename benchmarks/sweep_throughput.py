@@ -91,7 +91,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
 
     from cosim import sweep as sweeps
-    from fmus.build import ensure_bundled
+    from fmus.bundled import ensure_bundled
 
     ensure_bundled("2.0")
     with tempfile.TemporaryDirectory() as tmp:

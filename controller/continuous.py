@@ -19,15 +19,18 @@ from typing import Mapping
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from controller import robots
-from controller.laws import law_step
+from controller.laws.base import sizes_of
+from controller.laws.kernels import law_step
+from controller.robots import kernels
+from controller.robots.physical import mu
 
 
 @dataclass(frozen=True)
 class ContinuousRun:
     """Samples of a continuous-time run (rows are times).
 
-    t (N,); q, qd, x, dx, dx_dot, s, u (N, n); theta (N, p); det_J_hat (N,); status (N,).
+    t (N,); q, qd, s, u (N, n); x (N, nx); dx, dx_dot (N, m); theta (N, p); det_J_hat
+    (N,); status (N,).
     """
 
     t: np.ndarray
@@ -49,10 +52,12 @@ class _Loop:
     def __init__(self, model, params, trajectory, physical, velocity_mode, n_theta):
         self.model, self.params, self.trajectory = model, params, trajectory
         self.a_d, self.a_k = model.true_parameters(physical)
+        values = model.physical_vector(physical)
+        self.mu = mu(model.data, values)
         self.velocity_mode = velocity_mode
-        n = model.n
-        self.u, self.theta_next = np.empty(n), np.empty(n_theta)
-        self.diag = np.empty(3 * n + 2)
+        self.sizes = sizes_of(model)
+        self.u, self.theta_next = np.empty(model.n), np.empty(n_theta)
+        self.diag = np.empty(self.sizes.ndiag)
 
     def split(self, z):
         n = self.model.n
@@ -61,9 +66,8 @@ class _Loop:
         return z[:n], z[n:2 * n], z[2 * n:]
 
     def law(self, t, q, qd, theta):
-        tok = self.model.token
-        x = robots.fkine(tok, q, self.a_k)
-        xd = robots.jacobian(tok, q, self.a_k) @ qd
+        q, qd = np.ascontiguousarray(q, float), np.ascontiguousarray(qd, float)
+        x, xd = kernels.sensor(self.model.data, self.mu, q, qd)
         y = np.concatenate([q, qd, x, xd])
         r = self.trajectory.sample(t)[0]
         status = law_step(self.params, theta, y, r, 1.0, self.u, self.theta_next, self.diag)
@@ -82,13 +86,13 @@ class _Loop:
 
     def __call__(self, t, z):
         q, qd, theta = self.split(z)
-        tok = self.model.token
         if self.velocity_mode:
             qd = self.velocity_fixed_point(t, q, theta)
             return np.concatenate([qd, self.theta_next - theta])
         self.law(t, q, qd, theta)
-        M = robots.inertia(tok, q, self.a_d)
-        rhs = self.u - robots.coriolis(tok, q, qd, self.a_d) @ qd - robots.gravity(tok, q, self.a_d)
+        model = self.model
+        M = model.inertia(q, self.a_d)
+        rhs = self.u - model.coriolis(q, qd, self.a_d) @ qd - model.gravity(q, self.a_d)
         return np.concatenate([qd, np.linalg.solve(M, rhs), self.theta_next - theta])
 
 
@@ -108,7 +112,7 @@ def simulate(model, spec, params, theta0, q0, qd0, trajectory, t_end, *,
         Initial estimates [ahat_d, ahat_k] (ahat_k alone for velocity laws).
     q0, qd0 : (n,) array_like
         Initial joint state (rad, rad/s); ``qd0`` is ignored for velocity laws.
-    trajectory : object with ``sample(t) -> (N, 3n)``
+    trajectory : object with ``sample(t) -> (N, nx + 2m)``
     t_end : float
         Final time (s).
     physical : mapping, optional
@@ -128,7 +132,7 @@ def simulate(model, spec, params, theta0, q0, qd0, trajectory, t_end, *,
 
 
 def _samples(loop, t, Z) -> ContinuousRun:
-    n = loop.model.n
+    n, m = loop.model.n, loop.sizes.m
     rows = {k: [] for k in ("q", "qd", "theta", "x", "dx", "dx_dot", "s", "u", "det", "st")}
     for ti, z in zip(t, Z):
         q, qd, theta = loop.split(z)
@@ -136,9 +140,9 @@ def _samples(loop, t, Z) -> ContinuousRun:
             qd = loop.velocity_fixed_point(ti, q, theta)
         status, x = loop.law(ti, q, qd, theta)
         for key, val in (("q", q), ("qd", qd), ("theta", theta), ("x", x),
-                         ("dx", loop.diag[:n]), ("dx_dot", loop.diag[n:2 * n]),
-                         ("s", loop.diag[2 * n:3 * n]), ("u", loop.u),
-                         ("det", loop.diag[3 * n]), ("st", status)):
+                         ("dx", loop.diag[:m]), ("dx_dot", loop.diag[m:2 * m]),
+                         ("s", loop.diag[2 * m:2 * m + n]), ("u", loop.u),
+                         ("det", loop.diag[2 * m + n]), ("st", status)):
             rows[key].append(np.copy(val))
     a = {k: np.array(v) for k, v in rows.items()}
     return ContinuousRun(t, a["q"], a["qd"], a["theta"], a["x"], a["dx"], a["dx_dot"], a["s"],

@@ -23,7 +23,6 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from controller import robots
 
 #: Relative tolerance of the check of placed gains against the closed form.
 CLOSED_FORM_RTOL = 1e-8
@@ -145,7 +144,7 @@ def workspace_inertias(model, a_d, points_per_joint: int | None = None) -> np.nd
     m = points_per_joint or max(8, int(round(10000 ** (1.0 / n))))
     axis = np.linspace(-np.pi, np.pi, m, endpoint=False)
     a_d = np.asarray(a_d, dtype=float)
-    return np.array([robots.inertia(model.token, np.array(q), a_d)
+    return np.array([model.inertia(np.array(q), a_d)
                      for q in itertools.product(axis, repeat=n)])
 
 

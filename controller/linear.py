@@ -37,7 +37,6 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from controller import robots
 
 TORQUE_LAWS = ("estimated_inertia", "controller1", "controller2", "transpose_jacobian")
 VELOCITY_LAWS = ("velocity_controller1", "velocity_controller2")
@@ -151,18 +150,20 @@ def task_gains(law: str, params, model, a_d, a_k, q):
     if law not in TORQUE_LAWS + VELOCITY_LAWS:
         raise ValueError(f"unknown law {law!r}; expected one of "
                          f"{list(TORQUE_LAWS + VELOCITY_LAWS)}")
-    tok, q = model.token, np.asarray(q, dtype=float)
-    J = robots.jacobian(tok, q, np.asarray(a_k, float))
+    q = np.asarray(q, dtype=float)
+    J = model.jacobian(q, np.asarray(a_k, float))
     coupled = law in ("controller2", "velocity_controller2")
-    alpha_P = params.alpha * (J @ J.T if coupled else np.eye(model.n))
+    alpha_P = params.alpha * (J @ J.T if coupled else np.eye(model.m))
     if law in VELOCITY_LAWS:
         return alpha_P, None
     if law == "estimated_inertia":
-        return alpha_P, params.lambda_c * np.eye(model.n)
-    M = robots.inertia(tok, q, np.asarray(a_d, float))
+        return alpha_P, params.lambda_c * np.eye(model.m)
+    M = model.inertia(q, np.asarray(a_d, float))
     if law == "transpose_jacobian":
         return alpha_P, J @ np.linalg.solve(M, J.T) @ params.K
-    return alpha_P, J @ np.linalg.solve(M, params.K) @ np.linalg.inv(J)
+    # J^-1, or the right pseudo-inverse of a redundant arm (its s has no task-space part
+    # in J's null space)
+    return alpha_P, J @ np.linalg.solve(M, params.K) @ np.linalg.pinv(J)
 
 
 def frozen_loop(law: str, params, model, a_d, a_k, q, servo: Servo | None = None) -> TaskLoop:
@@ -202,8 +203,20 @@ def decay_rate(poles, dt: float | None = None) -> float:
 
 
 def reference_samples(trajectory, t) -> np.ndarray:
-    """Rows r_k = [x_d, xd_d, xdd_d] at the times ``t`` (s)."""
-    return np.asarray(trajectory.sample(np.asarray(t, dtype=float)))
+    """Rows r_k = [x_d, xd_d, xdd_d] at the times ``t`` (s), in the model's m task
+    coordinates.
+
+    Position rows are the trajectory's own. An orientation task's coordinates are the
+    rotation vector of R R_d^T, the task error the laws feed back, and its rates are the
+    angular velocity and acceleration: the held orientation R_d is the origin of its three
+    coordinates, so the reference's quaternion becomes three zeros (and its rates stay zero).
+    Linearised at R = R_d, the rotation vector's rate is the angular velocity.
+    """
+    rows = np.asarray(trajectory.sample(np.asarray(t, dtype=float)))
+    if getattr(trajectory, "orientation", None) is None:
+        return rows
+    mp = trajectory.n
+    return np.hstack([rows[:, :mp], np.zeros((len(rows), 3)), rows[:, mp + 4:]])
 
 
 def tracking_error(sampled: control.StateSpace, r: np.ndarray, z0) -> np.ndarray:
@@ -213,12 +226,15 @@ def tracking_error(sampled: control.StateSpace, r: np.ndarray, z0) -> np.ndarray
     return np.atleast_2d(resp.outputs).T
 
 
-def circle_floor(sys: control.StateSpace, omega: float, radius: float) -> float:
+def circle_floor(sys: control.StateSpace, omega: float, radius: float,
+                 positions: int | None = None) -> float:
     """RMS steady error (m) on a planar circle, from the frequency response at ``omega``.
 
     The reference is x_d = Re(X e^{j omega t}), X = radius [1, -j, 0, ...]; the steady error
     is Re(E e^{j omega t}) with E = H(e^{j omega h}) R (or H(j omega) for continuous sys), and
     its RMS over a period is |E| / sqrt(2). At the sample instants only, for sampled loops.
+    ``positions`` keeps the first that many error rows (an orientation task's rotation rows,
+    in rad, stay out of a floor in m).
     """
     n = sys.noutputs
     X = np.zeros(n, dtype=complex)
@@ -226,7 +242,7 @@ def circle_floor(sys: control.StateSpace, omega: float, radius: float) -> float:
     R = np.concatenate([X, 1j * omega * X, -omega**2 * X])
     arg = 1j * omega if sys.isctime() else np.exp(1j * omega * sys.dt)
     E = np.asarray(sys(arg)).reshape(n, 3 * n) @ R
-    return float(np.linalg.norm(E) / np.sqrt(2.0))
+    return float(np.linalg.norm(E[:positions]) / np.sqrt(2.0))
 
 
 def held_torque_jerk(model, a_d, a_k, q, qd, tau, delta: float = 1e-5) -> np.ndarray:
@@ -237,14 +253,13 @@ def held_torque_jerk(model, a_d, a_k, q, qd, tau, delta: float = 1e-5) -> np.nda
     rate of change along the motion (central difference over +-delta s), the part of the
     within-step motion the linear model leaves out.
     """
-    tok = model.token
     a_d, a_k = np.asarray(a_d, float), np.asarray(a_k, float)
 
     def flow(q, qd):
-        M = robots.inertia(tok, q, a_d)
-        rhs = tau - robots.coriolis(tok, q, qd, a_d) @ qd - robots.gravity(tok, q, a_d)
+        M = model.inertia(q, a_d)
+        rhs = tau - model.coriolis(q, qd, a_d) @ qd - model.gravity(q, a_d)
         qdd = np.linalg.solve(M, rhs)
-        xdd = robots.jacobian(tok, q, a_k) @ qdd + robots.jacobian_dot(tok, q, qd, a_k) @ qd
+        xdd = model.jacobian(q, a_k) @ qdd + model.jacobian_dot(q, qd, a_k) @ qd
         return qdd, xdd
 
     q, qd, tau = (np.asarray(v, dtype=float) for v in (q, qd, tau))

@@ -16,11 +16,7 @@ zips into ``<out_dir>/<model identifier>.fmu``:
 
 The binary is built for the machine that builds (Linux or macOS); with ``windows_binary``, a
 Windows x86-64 DLL too where the MinGW-w64 cross-compiler is installed (:mod:`fmus.windows`).
-Nothing here depends on which model it builds.
-
-:func:`build_bundled` builds the models of :data:`MODELS` for every FMI version;
-:func:`ensure_bundled` builds one only when it is missing, older than its sources or not in
-the build record (:mod:`fmus.registry`).
+Nothing here depends on which model it builds; the bundled models are :mod:`fmus.bundled`'s.
 """
 
 from __future__ import annotations
@@ -45,12 +41,8 @@ from fmus.description import model_description
 from fmus.variables import ModelTable, c_header, load_model, with_start_values
 from robocosim.errors import BuildError
 
-__all__ = ["MODELS", "FMI_VERSIONS", "build_fmu", "build_bundled", "ensure_bundled",
-           "bundled_model_dir",
-           "find_compiler", "default_build_dir"]
+__all__ = ["FMI_VERSIONS", "build_fmu", "find_compiler"]
 
-#: The bundled models: folders of this package, each named after its model identifier.
-MODELS = ("Planar2R",)
 #: FMI version -> sub-folder of the build directory.
 FMI_VERSIONS = {"2.0": "fmi2", "3.0": "fmi3"}
 
@@ -111,7 +103,7 @@ def _platform(fmi_version: str) -> tuple[str, str]:
                      "expected Linux (x86_64, aarch64) or macOS")
 
 
-def _check_version(fmi_version: str) -> None:
+def check_version(fmi_version: str) -> None:
     if fmi_version not in FMI_VERSIONS:
         raise BuildError(f"FMI version {fmi_version!r}: expected one of {sorted(FMI_VERSIONS)}")
 
@@ -224,7 +216,7 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
     robocosim.errors.BuildError
         No compiler, a malformed model folder, or a compiler error (its message included).
     """
-    _check_version(fmi_version)
+    check_version(fmi_version)
     model_dir, out_dir = Path(model_dir).resolve(), Path(out_dir)
     model = with_start_values(load_model(model_dir), start_values or {})
     token = instantiation_token(model_dir, fmi_version, start_values)
@@ -254,92 +246,4 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
                            *packaging.source_entries(model, staged, fmi_version),
                            *packaging.documentation_entries(model, model_dir, notes)])
     registry.record(target)
-    return target
-
-
-#: Environment variable naming another build directory for the bundled FMUs (the tests use
-#: it to build into a temporary folder).
-BUILD_DIR_VARIABLE = "ROBOCOSIM_FMU_BUILD_DIR"
-
-
-def default_build_dir() -> Path:
-    """``$ROBOCOSIM_FMU_BUILD_DIR`` if set, else ``fmus/build`` in this package if writable,
-    else ``~/.cache/robocosim/fmus``."""
-    if os.environ.get(BUILD_DIR_VARIABLE):
-        return Path(os.environ[BUILD_DIR_VARIABLE])
-    local = PACKAGE_DIR / "build"
-    if os.access(local if local.exists() else PACKAGE_DIR, os.W_OK):
-        return local
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "robocosim" / "fmus"
-
-
-def bundled_model_dir(model: str = "Planar2R") -> Path:
-    """The source folder of the bundled model ``model`` (to build it with other start values).
-
-    Raises
-    ------
-    robocosim.errors.BuildError
-        No such bundled model.
-    """
-    if model not in MODELS:
-        raise BuildError(f"no bundled model {model!r}; expected one of {list(MODELS)}")
-    return PACKAGE_DIR / model
-
-
-def _is_stale(fmu: Path, model_dir: Path) -> bool:
-    if not fmu.is_file():
-        return True
-    return fmu.stat().st_mtime < max(p.stat().st_mtime for p in source_files(model_dir))
-
-
-def _bundled_target(name: str, fmi_version: str, out_dir: Path | None) -> tuple[Path, Path]:
-    model_dir = PACKAGE_DIR / name
-    folder = Path(out_dir) if out_dir is not None else default_build_dir()
-    return model_dir, folder / FMI_VERSIONS[fmi_version] / f"{name}.fmu"
-
-
-def build_bundled(out_dir: Path | str | None = None, force: bool = False,
-                  windows_binary: bool = False) -> list[Path]:
-    """Build every bundled model for every FMI version: ``<out_dir>/fmi2/Planar2R.fmu``, ...
-
-    Parameters
-    ----------
-    out_dir : path, optional
-        Build directory (default :func:`default_build_dir`).
-    force : bool
-        Rebuild even the FMUs that are newer than all their sources.
-    windows_binary : bool
-        Also cross-compile Windows DLLs where MinGW-w64 is installed (:func:`build_fmu`).
-
-    Returns
-    -------
-    list of Path
-        The FMUs, built or already up to date.
-    """
-    fmus = []
-    for name in MODELS:
-        for version in FMI_VERSIONS:
-            model_dir, target = _bundled_target(name, version, out_dir)
-            if force or _is_stale(target, model_dir):
-                build_fmu(model_dir, target.parent, version, windows_binary=windows_binary)
-            fmus.append(target)
-    return fmus
-
-
-def ensure_bundled(fmi_version: str = "2.0", *, model: str = "Planar2R",
-                   out_dir: Path | str | None = None) -> Path:
-    """The bundled FMU of ``model`` for ``fmi_version``, built first if missing or stale.
-
-    Raises
-    ------
-    robocosim.errors.BuildError
-        It had to be built and could not be.
-    """
-    _check_version(fmi_version)
-    if model not in MODELS:
-        raise BuildError(f"no bundled model {model!r}; expected one of {list(MODELS)}")
-    model_dir, target = _bundled_target(model, fmi_version, out_dir)
-    if _is_stale(target, model_dir) or not registry.built_here(registry.sha256_file(target)):
-        build_fmu(model_dir, target.parent, fmi_version)
     return target

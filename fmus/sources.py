@@ -32,8 +32,8 @@ FMI_HEADERS = frozenset({"fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPla
                          "fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h"})
 #: The options that the results depend on: optimisation, and no fused multiply-add (the C
 #: laws are held to robocosim's numba laws to the bit); the FMI functions are the only
-#: symbols exported.
-COMPILER_OPTIONS = ("-O2", "-ffp-contract=off", "-fvisibility=hidden")
+#: symbols exported (robocosim's robot kernels, RC_API, stay hidden inside an FMU).
+COMPILER_OPTIONS = ("-O2", "-ffp-contract=off", "-fvisibility=hidden", "-DRC_API=")
 #: The sources use C11 (_Static_assert, _Generic).
 LANGUAGE = "C11"
 GENERATED_HEADER = "modelDescription.h"

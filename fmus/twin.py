@@ -21,12 +21,20 @@ from typing import Mapping
 import numpy as np
 
 from controller import robots
-from controller.robots import RobotModel, coriolis, description, fkine, gravity, inertia, jacobian
+from controller.robots import RobotModel, description
+from controller.robots import kernels as K
+from controller.robots.physical import body_parameters, mu
 from fmus.variables import ModelTable, load_model
 
-__all__ = ["PlantTwin", "Planar2RTwin", "OUTPUTS", "MODEL_DIR"]
+__all__ = ["PlantTwin", "Planar2RTwin", "OUTPUTS", "model_dir"]
 
-MODEL_DIR = Path(__file__).resolve().parent / "Planar2R"
+
+def model_dir() -> Path:
+    """The bundled plant's model folder (generated: :func:`fmus.build.bundled_model_dir`)."""
+    from fmus.bundled import bundled_model_dir
+
+    return bundled_model_dir("Planar2R")
+
 #: The order of :meth:`Planar2RTwin.outputs`.
 OUTPUTS = ("q1", "q2", "qd1", "qd2", "x1", "x2", "xd1", "xd2")
 #: Same tolerance as the FMU's doStep (fmus/common/solver.c), in solver steps.
@@ -70,14 +78,14 @@ def _check_inertias(robot: RobotModel, values: Mapping[str, float]) -> None:
     """The FMU's checkParameters: each moving link's inertia tensor positive definite."""
     chain = description.read(Path(robot.folder) / "description.toml")
     for link in chain.links:
-        if link.inertial is None:
-            continue
+        if link.inertial is None or all(s is None for s in link.inertial.inertia):
+            continue  # a massless frame, or a point mass
         e = [float(values[s]) if s else 0.0 for s in link.inertial.inertia]
         tensor = np.array([[e[0], e[1], e[2]], [e[1], e[3], e[4]], [e[2], e[4], e[5]]])
         if not np.linalg.eigvalsh(tensor).min() > 0:
             raise ValueError(f"link {link.name}: the inertia tensor (ixx ixy ixz iyy iyz izz "
                              f"= {' '.join(f'{v:g}' for v in e)}) is not positive definite; "
-                             "expected one")
+                             "expected one (or none: a point mass)")
 
 
 class PlantTwin:
@@ -118,9 +126,13 @@ class PlantTwin:
         self.parameters = values
         _check_inertias(robot, values)
         self.n = robot.n
-        physical = {k: float(values[k]) for k in robot.physical_defaults}
-        self._a_d, self._a_k = robot.true_parameters(physical)
-        self._token = robot.token
+        self._robot = robot
+        physical = robot.physical_vector({k: float(values[k]) for k in robot.physical_defaults})
+        self._a_d, self._a_k = robot.true_parameters(dict(zip(robot.physical_defaults,
+                                                             physical)))
+        self._data = robot.data
+        self._mu = mu(robot.data, physical)
+        self._body = body_parameters(robot.data, physical)
         self._servo = int(values["input_mode"]) == 1
         self._dt = float(values["solver_step"])
         self._start, self._steps = float(start_time), 0
@@ -133,9 +145,13 @@ class PlantTwin:
 
     @property
     def output_names(self) -> tuple[str, ...]:
+        """The outputs in the order of y: q, qd, x (+ qw qx qy qz), xd (+ wx wy wz)."""
         idx = range(1, self.n + 1)
+        pos = range(1, self._data.m_pos + 1)
+        quat = ["qw", "qx", "qy", "qz"] if self._data.orient else []
+        omega = ["wx", "wy", "wz"] if self._data.orient else []
         return tuple([f"q{i}" for i in idx] + [f"qd{i}" for i in idx]
-                     + [f"x{i}" for i in idx] + [f"xd{i}" for i in idx])
+                     + [f"x{i}" for i in pos] + quat + [f"xd{i}" for i in pos] + omega)
 
     @property
     def time(self) -> float:
@@ -184,30 +200,26 @@ class PlantTwin:
             self._steps += 1
 
     def outputs(self) -> np.ndarray:
-        """[q, qd, x, xd]: x = f(q), xd = J(q) qd (true kinematics)."""
+        """[q, qd, x, xd]: what the task-space sensor reads (true kinematics)."""
         n = self.n
-        q, qd = self._x[:n], self._x[n:2 * n]
-        x = fkine(self._token, q, self._a_k)
-        J = jacobian(self._token, q, self._a_k)
-        xd = [sum((J[i, j] * qd[j] for j in range(n)), 0.0) for i in range(n)]
+        q, qd = self._x[:n].copy(), self._x[n:2 * n].copy()
+        x, xd = K.sensor(self._data, self._mu, q, qd)
         return np.array([*q, *qd, *x, *xd])
 
     def kinetic_energy(self) -> float:
         """1/2 qd^T M(q) qd (J)."""
         n = self.n
-        M = inertia(self._token, self._x[:n], self._a_d)
+        M = K.mass_matrix(self._data, self._mu, self._body, self._x[:n].copy())
         qd = self._x[n:2 * n]
         return 0.5 * float(qd @ M @ qd)
 
     def derivatives(self, x: np.ndarray) -> np.ndarray:
         """d/dt of the state ``x`` under the held inputs (the FMU's calculateDerivatives)."""
         n = self.n
-        q, qd, integral = x[:n], x[n:2 * n], x[2 * n:]
-        M = inertia(self._token, q, self._a_d)
-        C = coriolis(self._token, q, qd, self._a_d)
-        g = gravity(self._token, q, self._a_d)
+        q, qd, integral = x[:n].copy(), x[n:2 * n].copy(), x[2 * n:]
+        M = K.mass_matrix(self._data, self._mu, self._body, q)
+        bias = [float(v) for v in K.bias(self._data, self._mu, self._body, q, qd)]
         w = [float(v) for v in qd]
-        bias = [sum((C[i, j] * w[j] for j in range(n)), 0.0) + g[i] for i in range(n)]
         p = self.parameters
         rhs, de = [], [0.0] * n
         for i in range(n):
@@ -245,4 +257,4 @@ class Planar2RTwin(PlantTwin):
     """
 
     def __init__(self, parameters: Mapping[str, float] | None = None, start_time: float = 0.0):
-        super().__init__(MODEL_DIR, robots.get("planar2r"), parameters, start_time)
+        super().__init__(model_dir(), robots.get("planar2r"), parameters, start_time)

@@ -13,7 +13,7 @@ import numpy as np
 from reports import analysis as analysis_file
 from reports import plotly_spec as ps
 from reports import series
-from reports.loading import RunData, is_run_folder
+from reports.loading import RunData, folder_error_columns, is_run_folder
 from reports.page import Figures, millimetres, number
 from reports.run_figures import marks
 
@@ -26,8 +26,7 @@ def _companion_error(run: RunData) -> tuple[np.ndarray, np.ndarray] | None:
     folder = analysis_file.companion_folder(run.analysis, run.folder)
     if folder is None or not is_run_folder(folder):
         return None
-    dx = [c for c in series.available_columns(folder) if c.startswith("dx")
-          and c[2:].isdigit()]
+    dx, _ = folder_error_columns(folder)
     err = lambda p: 1e3 * np.sqrt(sum(p[c] ** 2 for c in dx))  # noqa: E731
     return series.decimated(folder, {"err": err}, dx, 2000)["err"]
 

@@ -74,6 +74,16 @@ class RunData:
         column = (self.manifest.get("signals") or {}).get(name, name)
         return column if column in self.columns else None
 
+    def unit(self, column: str) -> str | None:
+        """The unit the manifest gives the recorded ``column`` (None when it gives none)."""
+        return (self.manifest.get("columns") or {}).get(column)
+
+    @property
+    def error_columns(self) -> tuple[list[str], list[str]]:
+        """(position, rotation): the task-error columns in m, and those of an orientation
+        task in rad (the rotation vector of R R_d^T)."""
+        return split_errors(self.indexed("dx"), self.manifest)
+
     def indexed(self, prefix: str) -> list[str]:
         """The recorded columns of the signals ``prefix1, prefix2, ...``, in order."""
         out, i = [], 1
@@ -81,6 +91,22 @@ class RunData:
             out.append(column)
             i += 1
         return out
+
+
+def split_errors(columns: list[str], manifest: dict) -> tuple[list[str], list[str]]:
+    """``columns`` (dx1, dx2, ...) split by the unit the manifest gives them: rad for an
+    orientation's rows, anything else (m) for positions."""
+    units = manifest.get("columns") or {}
+    rotation = [c for c in columns if units.get(c) == "rad"]
+    return [c for c in columns if c not in rotation], rotation
+
+
+def folder_error_columns(folder: Path) -> tuple[list[str], list[str]]:
+    """:func:`split_errors` of the dx columns recorded in the run folder ``folder``."""
+    manifest = read_json(Path(folder) / MARKER)
+    names = [c for c in series.available_columns(folder) if c.startswith("dx")
+             and c[2:].isdigit()]
+    return split_errors(names, manifest if isinstance(manifest, dict) else {})
 
 
 def is_run_folder(path: Path) -> bool:

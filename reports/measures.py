@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from reports import series
+from reports.loading import folder_error_columns
 
 #: Convergence level, as a fraction of the initial error |Δx(0)|.
 SETTLE_FRACTION = 0.2
@@ -63,8 +64,7 @@ class ErrorMeasures:
 
 def error_measures(folder: Path, window) -> ErrorMeasures:
     """The :class:`ErrorMeasures` of the run in ``folder`` over its error ``window``."""
-    names = [c for c in series.available_columns(folder) if c.startswith("dx")
-             and c[2:].isdigit()]
+    names, _ = folder_error_columns(folder)      # positions (m); rotation rows aside
     data = series.full(folder, ["t", *names])
     t = data["t"]
     dx = np.vstack([data[c] for c in names])

@@ -30,11 +30,14 @@ def _applied(col: str):
 
 def signals(run: RunData) -> tuple[dict, list[str]]:
     """What to draw for ``run``: derivations by name, and the columns they read."""
-    dx, s = run.indexed("dx"), run.indexed("s")
+    (pos, rot), s = run.error_columns, run.indexed("s")
+    dx = pos + rot
     u = run.indexed("tau") if run.torque else run.indexed("qd_cmd")
     est = run.indexed("ahat_d") + run.indexed("ahat_k")
-    sig = {c: (lambda p, c=c: 1e3 * p[c]) for c in dx}
-    sig["err"] = _norm(dx, 1e3)
+    sig = {c: (lambda p, c=c: 1e3 * p[c]) for c in dx}      # mm and mrad
+    sig["err"] = _norm(pos, 1e3)
+    if rot:
+        sig["rot"] = _norm(rot, 1e3)
     sig.update({c: _applied(c) for c in u})
     sig.update({c: (lambda p, c=c: p[c]) for c in est})
     det = run.column("det_J_hat")
@@ -82,20 +85,31 @@ def _paper_ref(run: RunData, which: int) -> str:
 
 
 def error_figures(run: RunData, data, figs: Figures) -> list[dict]:
-    dx = run.indexed("dx")
+    pos, rot = run.error_columns
     traces = [ps.line(*data[c], f"Δx{i + 1} = x{i + 1} − x_d{i + 1}", ps.COLORS[i])
-              for i, c in enumerate(dx)]
+              for i, c in enumerate(pos)]
     comp = figs.add("fig-error", ps.figure(traces, xlabel="t [s]", ylabel="Δx [mm]",
                                            shapes=marks(run)),
                     "Task-space tracking error, components",
                     "Δx = x − x_d, the tool tip's position minus the desired one, per task "
                     "axis. The grey band is the error window of the metrics." + _paper_ref(run, 0))
+    out = [comp]
+    if rot:
+        traces = [ps.line(*data[c], f"φ{axis} (Δx{len(pos) + i + 1})", ps.COLORS[len(pos) + i])
+                  for i, (c, axis) in enumerate(zip(rot, "xyz"))]
+        traces.append(ps.line(*data["rot"], "|φ|, the angle", ps.COLORS[7], dash="dot"))
+        out.append(figs.add("fig-orientation", ps.figure(
+            traces, xlabel="t [s]", ylabel="φ [mrad]", shapes=marks(run)),
+            "Orientation error",
+            "φ, the rotation vector of R R_dᵀ (base frame): the axis times the angle that "
+            "turns the desired orientation into the tool's. Its norm is the angle between "
+            "them; these are the task error's orientation rows, which the laws feed back."))
     norm = figs.add("fig-error-norm", ps.figure(
         [ps.line(*data["err"], "|Δx|", ps.COLORS[0])], xlabel="t [s]", ylabel="|Δx| [mm]",
         log_y=True, shapes=marks(run)), "Task-space tracking error, norm (log scale)",
-        "|x − x_d| on a log scale: exponential convergence is a straight line here.",
-        wide=True)
-    return [comp, norm]
+        "|x − x_d| of the position on a log scale: exponential convergence is a straight line "
+        "here.", wide=True)
+    return [*out, norm]
 
 
 def command_figure(run: RunData, data, figs: Figures) -> dict:
@@ -143,12 +157,17 @@ def estimate_figure(run: RunData, data, figs: Figures, kind: str) -> dict | None
 def diagnostic_figures(run: RunData, data, figs: Figures) -> list[dict]:
     out = []
     if "det" in data:
+        det = run.column("det_J_hat")
+        unit = (run.unit(det) or "m2").replace("m2", "m²").replace("m3", "m³")
+        redundant = run.manifest.get("robot", {}).get("redundant")
+        what = ("det(Ĵ Ĵᵀ)^½, the estimated Jacobian's manipulability" if redundant else
+                "|det Ĵ|, the estimated Jacobian's determinant")
         out.append(figs.add("fig-det", ps.figure(
             [ps.line(*data["det"], "|det Ĵ|", ps.COLORS[4])], xlabel="t [s]",
-            ylabel="|det Ĵ| [m²]", shapes=marks(run, window=False)),
-            "|det Ĵ|, the estimated Jacobian's determinant",
-            "The laws invert Ĵ(q, â_k): a value near zero means the estimated kinematics are "
-            "near-singular."))
+            ylabel=f"|det Ĵ| [{unit}]", shapes=marks(run, window=False)),
+            what,
+            "The laws invert Ĵ(q, â_k) (a redundant arm: Ĵ Ĵᵀ): a value near zero means the "
+            "estimated kinematics are near-singular."))
     if "s" in data:
         out.append(figs.add("fig-s", ps.figure(
             [ps.line(*data["s"], "|s|", ps.COLORS[5])], xlabel="t [s]", ylabel="|s| [rad/s]",
@@ -167,7 +186,7 @@ def sections(run: RunData, data, figs: Figures) -> list[dict]:
                              estimate_figure(run, data, figs, "k")) if f]
     return [
         {"anchor": "tracking", "title": "Tracking error and command", "intro": "",
-         "figures": [errors[0], command, *timing, errors[1]]},
+         "figures": [*errors[:-1], command, *timing, errors[-1]]},
         {"anchor": "estimates", "title": "Parameter estimates and diagnostics", "intro": "",
          "figures": [*estimates, *diagnostic_figures(run, data, figs)]},
     ]

@@ -9,6 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from reports import analysis_section, page, run_figures
 from reports.loading import RunData, load_run
 from reports.page import Figures, millimetres, number
@@ -28,6 +30,10 @@ METRICS = {
     "max_err_m": ("mm", "mm", "largest |x − x_d| in the error window"),
     "rms_err_m": ("mm", "mm", "RMS of |x − x_d| in the error window"),
     "final_err_m": ("mm", "mm", "|x − x_d| on the last recorded row"),
+    "max_err_rad": ("mm", "mrad", "orientation: largest angle |φ| of R R_dᵀ in the error "
+                                  "window"),
+    "rms_err_rad": ("mm", "mrad", "orientation: RMS of |φ| in the error window"),
+    "final_err_rad": ("mm", "mrad", "orientation: |φ| on the last recorded row"),
     "min_abs_det_Jhat": ("num", "m²", "smallest |det Ĵ| over the run"),
     "peak_abs_tau_Nm": ("num", "N·m", "largest joint torque |τ_i| over the run"),
     "peak_abs_tau_Nm_in_window": ("num", "N·m", "largest |τ_i| in the error window"),
@@ -75,8 +81,10 @@ def status_text(run: RunData) -> str:
     if run.status == "ok":
         w0, w1 = m.get("error_window_s") or (None, None)
         err = millimetres(m.get("max_err_m"))
+        turn = (f", max angle of R R_dᵀ {millimetres(m['max_err_rad'])} mrad"
+                if m.get("max_err_rad") is not None else "")
         return (f"Finished: {m.get('steps')} steps of h = {number(1e3 * m['step_s'])} ms; "
-                f"max |x − x_d| over [{w0:g}, {w1:g}] s = {err} mm.") if w0 is not None \
+                f"max |x − x_d| over [{w0:g}, {w1:g}] s = {err} mm{turn}.") if w0 is not None \
             else f"Finished: {m.get('steps')} steps."
     return (f"{run.status.capitalize()}{at}: {m.get('message') or 'no message'}. Every row up "
             f"to that step is kept and drawn below.")
@@ -124,9 +132,35 @@ def _plant_rows(man: dict, fmu: dict) -> list[tuple[str, str]]:
             ("FMU SHA-256", fmu.get("sha256", "-"))]
 
 
+#: Matrices with more rows than this are summarised (scenario.toml keeps every entry).
+SHOWN_ROWS = 4
+
+
+def _gain(value: Any) -> str:
+    """A gain for the table: a small one in full, a large matrix by its shape, whether it
+    is diagonal, and its diagonal's or its eigenvalues' range."""
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return _fmt(value)
+    if a.ndim != 2 or a.shape[0] <= SHOWN_ROWS or a.shape[0] != a.shape[1]:
+        return _fmt(value)
+    shape = f"{a.shape[0]} × {a.shape[1]}"
+    d = np.diag(a)
+    if np.count_nonzero(a - np.diag(d)) == 0:
+        if np.all(d == d[0]):
+            return f"{number(d[0], 6)} I ({shape})"
+        return f"diagonal {shape}: [{', '.join(number(v, 6) for v in d)}]"
+    if np.allclose(a, a.T, rtol=0, atol=1e-12 * max(1.0, float(np.max(np.abs(a))))):
+        eig = np.linalg.eigvalsh(0.5 * (a + a.T))
+        return (f"symmetric {shape}, eigenvalues {number(eig[0], 4)} to {number(eig[-1], 4)} "
+                f"(every entry in scenario.toml)")
+    return f"{shape} matrix (every entry in scenario.toml)"
+
+
 def gain_rows(run: RunData) -> list[tuple[str, str]]:
     law = run.scenario.get("law") or {}
-    rows = [(k, _fmt(v)) for k, v in law.items() if k != "name"]
+    rows = [(k, _gain(v)) for k, v in law.items() if k != "name"]
     initial = run.scenario.get("initial") or {}
     rows += [(f"initial {k}", _fmt(v)) for k, v in initial.items()]
     return rows

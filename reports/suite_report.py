@@ -31,7 +31,7 @@ LINEAR_HEADER = ("run", "predicted rate [1/s]", "measured rate [1/s]", "predicte
 
 
 def _dx_columns(run: RunData) -> list[str]:
-    return run.indexed("dx")
+    return run.error_columns[0]
 
 
 def error_norm(run: RunData) -> tuple[np.ndarray, np.ndarray]:

@@ -13,15 +13,20 @@ else:  # pragma: no cover
 
 import tomli_w
 
+from robocosim import bounded
+
+#: The largest TOML file robocosim reads (bytes): a scenario, port map or robot TOML.
+MAX_TOML_BYTES = 16 * 1024 * 1024
+
 
 def load_toml(path: Path, error: type[Exception]) -> dict[str, Any]:
-    """Parse ``path``; raise ``error`` naming the file (and line) on any problem."""
+    """Parse ``path`` (a regular file of at most :data:`MAX_TOML_BYTES`); raise ``error``
+    naming the file (and line) on any problem."""
+    data = bounded.read_file(path, MAX_TOML_BYTES, error, "TOML file")
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise error(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise error(f"{path}: cannot read it ({exc})") from None
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(f"{path}: cannot read it ({exc}); expected UTF-8 text") from None
     return loads_toml(text, str(path), error)
 
 

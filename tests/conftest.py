@@ -17,8 +17,8 @@ from pathlib import Path
 
 import pytest
 
-from controller.robots.derive.cache import CACHE_VARIABLE
-from fmus.build import BUILD_DIR_VARIABLE, build_bundled
+from robocosim.cachedir import CACHE_VARIABLE
+from fmus.bundled import BUILD_DIR_VARIABLE, build_bundled
 from fmus.registry import STATE_VARIABLE
 
 

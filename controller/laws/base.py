@@ -1,28 +1,34 @@
-"""What every control law shares: its step contract and the registry of its kernels.
+"""What every control law shares: its step contract, its sizes and the types it works on.
 
-A law is a pure step. Its *parameters* are a frozen NamedTuple (the robot token and the
+A law is a pure step. Its *parameters* are a frozen NamedTuple (the robot's data and the
 gains); its *state* is the parameter estimates theta = [ahat_d, ahat_k]; one step maps
 
     (params, theta_k, y_k, r_k, h) -> (u_k, theta_{k+1}, diag_k, status)
 
-with y = [q, qd, x, xd] (joint encoders and the task-space sensor, SI units), r = [x_d,
-xd_d, xdd_d] (the desired trajectory and its derivatives) and h the sampling period (s).
-The adaptation laws are integrated by forward Euler over h, as a digital controller would.
-``u`` is a joint torque (N.m) or, for the kinematic-only schemes, a joint-velocity command
-(rad/s). ``diag`` holds [dx, dx_dot, s, det J_hat, projected] (see :func:`diag_fields`).
+with, for n joints and a task of m components (m_pos positions, then 3 orientation rows)::
 
-Each law module registers ``kernel(params, theta, y, r, h, u, theta_next, diag) ->
-status`` for its parameter type; :func:`law_step` dispatches on that type in Python and,
-at compile time, inside other compiled code (the co-simulation master's inner loop).
+    y = [q (n), qd (n), x (nx), xd (m)]        joint encoders and the task-space sensor
+    r = [x_d (nx), xd_d (m), xdd_d (m)]        the desired trajectory and its derivatives
+    diag = [dx (m), dx' (m), s (n), det J_hat, projected]
+
+where x holds the tip's position components, then its orientation as a unit quaternion
+(w, x, y, z) when the task has one (nx = m_pos + 4), and xd their rates, then the tip's
+angular velocity in the base frame. dx is x - x_d for the positions and, for the
+orientation, the rotation vector of R(x) R(x_d)^T (base frame); dx' is xd - xd_d. h is the
+sampling period (s). The adaptation laws are integrated by forward Euler over h, as a
+digital controller would. ``u`` is a joint torque (N.m) or, for the kinematic-only schemes,
+a joint-velocity command (rad/s). det J_hat is det J(q, ahat_k) for a square task, and
+sqrt(det(J J^T)) for a redundant arm (m < n).
+
+Nothing here compiles: the kernels are in :mod:`controller.laws.kernels` (numba, the
+reference) and ``controller/native`` (C, what robocosim runs).
 """
 
 from __future__ import annotations
 
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
-from numba.core import types
-from numba.extending import overload
 
 #: Step status codes returned by every kernel.
 OK, NONFINITE, SINGULAR = 0, 1, 2
@@ -32,12 +38,43 @@ STATUS_NAMES = {OK: "ok", NONFINITE: "non-finite value", SINGULAR: "near-singula
 PROJECTED_BOX, PROJECTED_DET = 1, 2
 
 
-def diag_fields(n: int) -> list[str]:
-    """Names of the diagnostic vector's entries for an n-joint robot."""
-    idx = range(1, n + 1)
-    return ([f"dx{i}" for i in idx] + [f"dxd{i}" for i in idx] + [f"s{i}" for i in idx]
-            + ["det_J_hat", "projected"])
+class Sizes(NamedTuple):
+    """n joints, m task components (m_pos positions + 3 if orientation), nx entries of x."""
 
+    n: int
+    m: int
+    m_pos: int
+    orient: int
+
+    @property
+    def nx(self) -> int:
+        return self.m_pos + 4 * self.orient
+
+    @property
+    def ny(self) -> int:
+        return 2 * self.n + self.nx + self.m
+
+    @property
+    def nr(self) -> int:
+        return self.nx + 2 * self.m
+
+    @property
+    def ndiag(self) -> int:
+        return 2 * self.m + self.n + 2
+
+
+def sizes_of(robot) -> Sizes:
+    """The sizes of a robot's data (:class:`~controller.robots.data.RobotData`) or model."""
+    data = getattr(robot, "data", robot)
+    return Sizes(int(data.n), int(data.m_pos + 3 * data.orient), int(data.m_pos),
+                 int(data.orient))
+
+
+def diag_fields(n: int, m: int | None = None) -> list[str]:
+    """Names of the diagnostic vector's entries for n joints and m task components."""
+    m = n if m is None else m
+    return ([f"dx{i}" for i in range(1, m + 1)] + [f"dxd{i}" for i in range(1, m + 1)]
+            + [f"s{i}" for i in range(1, n + 1)] + ["det_J_hat", "projected"])
 
 
 class Projection(NamedTuple):
@@ -50,7 +87,8 @@ class Projection(NamedTuple):
     lower, upper : (p_k,) ndarray
         Box for ahat_k (use -inf/inf for an unbounded side).
     det_floor : float
-        Smallest |det J_hat(q, ahat_k)| the adaptation may reach (units of det J).
+        Smallest |det J_hat(q, ahat_k)| (sqrt(det(J J^T)) for a redundant arm) the
+        adaptation may reach (units of det J).
     """
 
     enabled: bool
@@ -61,6 +99,33 @@ class Projection(NamedTuple):
 
 def no_projection(n_ak: int) -> Projection:
     return Projection(False, np.full(n_ak, -np.inf), np.full(n_ak, np.inf), 0.0)
+
+
+#: Kinds of null-space term of a redundant arm.
+NULL_DAMPING, NULL_POSTURE = 0, 1
+
+
+class Redundancy(NamedTuple):
+    """How a law uses a redundant arm's extra joints (n > m).
+
+    qr_d = J^+ (xr_d - J nu) + nu, J^+ = J^T (J J^T + lambda^2 I)^-1 the damped right
+    pseudo-inverse, with nu = 0 (``posture`` 0, "damping": qr_d has no self-motion, so the
+    self-motion in qd is s's, which -K s damps) or nu = -k_null (q - q_posture) (``posture``
+    1). lambda^2 = 0 while the scale-free measure r = sqrt(det(J J^T) / prod_i |J_i|^2) is at
+    least ``floor``; below it lambda^2 = (damping (1 - r / floor))^2 trace(J J^T) / m.
+    ``enabled`` is 0 for a square task (then J^+ = J^-1 and nothing here is used).
+    """
+
+    enabled: int
+    posture: int
+    k_null: float
+    q_posture: np.ndarray
+    floor: float
+    damping: float
+
+
+def no_redundancy(n: int) -> Redundancy:
+    return Redundancy(0, NULL_DAMPING, 0.0, np.zeros(n), 0.01, 0.05)
 
 
 class Estimates(NamedTuple):
@@ -88,60 +153,3 @@ class StepResult(NamedTuple):
     state: Estimates
     diagnostics: Diagnostics
     status: int
-
-
-_KERNELS: dict[type, Callable] = {}
-
-
-def register_law(params_type: type, kernel: Callable) -> None:
-    """Make :func:`law_step` dispatch on ``params_type`` to ``kernel``."""
-    _KERNELS[params_type] = kernel
-
-
-def law_step(params, theta, y, r, h, u, theta_next, diag):
-    """Run the kernel registered for ``type(params)``; return its status code."""
-    return _KERNELS[type(params)](params, theta, y, r, h, u, theta_next, diag)
-
-
-@overload(law_step)
-def _law_step_dispatch(params, theta, y, r, h, u, theta_next, diag):
-    if isinstance(params, types.BaseNamedTuple) and params.instance_class in _KERNELS:
-        kernel = _KERNELS[params.instance_class]
-
-        def call(params, theta, y, r, h, u, theta_next, diag):
-            return kernel(params, theta, y, r, h, u, theta_next, diag)
-
-        return call
-    return None
-
-
-def step(params, state: Estimates, y, r, h: float) -> StepResult:
-    """One step of the law whose parameters are ``params``; nothing is mutated.
-
-    Parameters
-    ----------
-    params : NamedTuple
-        A law's parameters (e.g. :class:`controller.laws.controller1.Controller1`).
-    state : Estimates
-        ahat_d and ahat_k at t_k.
-    y : (4n,) array_like
-        [q (rad), qd (rad/s), x (m), xd (m/s)] at t_k.
-    r : (3n,) array_like
-        [x_d (m), xd_d (m/s), xdd_d (m/s2)] at t_k.
-    h : float
-        Sampling period (s).
-    """
-    theta = state.pack()
-    y = np.ascontiguousarray(y, dtype=float)
-    n = y.shape[0] // 4
-    u, theta_next, diag = np.empty(n), np.empty_like(theta), np.empty(3 * n + 2)
-    status = law_step(params, theta, y, np.ascontiguousarray(r, dtype=float), float(h),
-                      u, theta_next, diag)
-    p_d = len(state.ahat_d)
-    return StepResult(
-        u,
-        Estimates(theta_next[:p_d], theta_next[p_d:]),
-        Diagnostics(diag[:n], diag[n:2 * n], diag[2 * n:3 * n], float(diag[3 * n]),
-                    int(diag[3 * n + 1])),
-        int(status),
-    )

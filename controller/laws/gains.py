@@ -6,7 +6,7 @@ parameters are a NamedTuple made by :func:`parameters_type`: the robot token, th
 per gain in the law's order, so that one definition gives the parameter type, the checks of
 :func:`build` and the scenario keys of docs/scenario-keys.md.
 
-Sizes: n joints (= task coordinates), p_d dynamic and p_k kinematic parameters; a matrix
+Sizes: n joints, m task components, p_d dynamic and p_k kinematic parameters; a matrix
 gain is given as a number (that multiple of the identity), a list (the diagonal) or a list
 of rows.
 """
@@ -38,6 +38,18 @@ class Matrix(Kind):
 
 
 @dataclasses.dataclass(frozen=True)
+class NullSpaceTable(Kind):
+    """A redundant arm's null-space term: a table {kind, gain, posture, floor, damping}."""
+
+    def describe(self, ctx=None) -> str:
+        return ("a table {kind = \"damping\"} or {kind = \"posture\", gain = number, "
+                "posture = [n numbers]}, with optional floor and damping")
+
+    def parse(self, value, ctx):
+        return checks.redundancy(ctx["n"], ctx["m"], value)
+
+
+@dataclasses.dataclass(frozen=True)
 class ProjectionTable(Kind):
     """The Remark 4 projection: a table with lower, upper (p_k each) and det_floor."""
 
@@ -63,6 +75,13 @@ GAINS: dict[str, Key] = {g.name: g for g in (
         "turns the adaptation off"),
     Key("projection", ProjectionTable(), "Remark 4 projection of ahat_k: a box and a floor on "
         "|det J_hat| (absent: off, as in the paper)", default=None, default_text="off"),
+    Key("null_space", NullSpaceTable(), "a redundant arm's (n > m) null-space term: "
+        "\"damping\" (qr_d without self-motion, which -K s then damps) or \"posture\" "
+        "(nu = -gain (q - posture), gain in 1/s); floor (default 0.01) is where the "
+        "pseudo-inverse starts to be damped, on r = sqrt(det(J J^T) / prod |J_i|^2), and "
+        "damping (default 0.05) its largest damping relative to |J|; required for a "
+        "redundant arm, refused for a square task", default=None,
+        default_text="none (a square task)"),
 )}
 
 
@@ -85,8 +104,8 @@ def parameters_type(name: str, gains: tuple[Key, ...], module: str, doc: str):
 
 
 def sizes(model) -> dict[str, int]:
-    """The context of a model's gain sizes: n, p_d, p_k."""
-    return {"n": model.n, "p_d": model.n_ad, "p_k": model.n_ak}
+    """The context of a model's gain sizes: n, m, p_d, p_k."""
+    return {"n": model.n, "m": model.m, "p_d": model.n_ad, "p_k": model.n_ak}
 
 
 def build(params_type, gains: tuple[Key, ...], model, values: Mapping[str, Any], fail: Fail):
@@ -98,9 +117,17 @@ def build(params_type, gains: tuple[Key, ...], model, values: Mapping[str, Any],
                        f"{[g.name for g in gains]}")
     ctx = sizes(model)
     checked = [g.read(values, fail, "", ctx) for g in gains]
-    return params_type(model.token, *(checks.projection(model.n_ak, None)
-                                      if g.name == "projection" and v is None else v
-                                      for g, v in zip(gains, checked)))
+    out = []
+    for g, v in zip(gains, checked):
+        if g.name == "projection" and v is None:
+            v = checks.projection(model.n_ak, None)
+        elif g.name == "null_space" and v is None:
+            try:
+                v = checks.redundancy(model.n, model.m, None)
+            except ValueError as exc:
+                fail("null_space", str(exc))
+        out.append(v)
+    return params_type(model.data, *out)
 
 
 def required(gains: tuple[Key, ...]) -> list[str]:

@@ -1,151 +1,59 @@
-"""The robot-model interface the control laws are written against.
+"""The robot model the rest of robocosim works with.
 
-A robot model supplies the structure the paper assumes known (Sec. II): the forward
-kinematics f, the Jacobian J and its time derivative, the kinematic regressor Y_k of
-Property 1, the dynamic regressor Y_d of Property 4, and M, C, g, each as a function of the
-joint state and of a parameter vector (a_k for kinematics, a_d for dynamics). The laws call
-the generic functions below with a robot *token* as first argument; the token's type selects
-the robot's kernels when a law is compiled, so a law never names the robot it drives and a
-second robot is one new module that calls :func:`register`.
+A :class:`RobotModel` is a derived robot (:mod:`controller.robots.derive`): its names, its
+:class:`~controller.robots.data.RobotData` (what the kernels run on, and what a law's
+parameters carry as ``robot``), and the map from physical parameters to the true
+(a_d, a_k). Its kernel methods (fkine, jacobian, ..., paper Sec. II) run the compiled C
+kernels (:mod:`controller.native`); the numba kernels of :mod:`controller.robots.kernels`
+are the reference they are held equal to, and what a user's own numba law calls.
 
-The generic functions work from plain Python too (tests, the plant twin, the analysis):
-``jacobian(model.token, q, a_k)``.
-
-Shapes, with n joints (= task dimension), p_k kinematic and p_d dynamic parameters:
-q, qd, xi, z, zd: (n,); a_k: (p_k,); a_d: (p_d,); f: (n,); J, dJ/dt, M, C: (n, n);
-g: (n,); Y_k: (n, p_k); Y_d: (n, p_d). SI units: rad, rad/s, m, kg, N.m.
+Shapes, with n joints, m task components (m_pos positions, then 3 orientation rows when the
+task has them), p_k kinematic and p_d dynamic parameters: q, qd, xi, z, zd: (n,); a_k:
+(p_k,); a_d: (p_d,); f: (m_pos,); J, dJ/dt: (m, n); M, C: (n, n); g: (n,); Y_k: (m, p_k)
+(orientation rows 0); Y_d: (n, p_d). SI units: rad, rad/s, m, kg, N.m (N for a slide).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable, Mapping, NamedTuple
+from typing import Mapping
 
 import numpy as np
-from numba.core import types
-from numba.extending import overload
 
-__all__ = [
-    "Kernels",
-    "RobotModel",
-    "register",
-    "fkine",
-    "jacobian",
-    "jacobian_dot",
-    "Y_k",
-    "Y_d",
-    "inertia",
-    "coriolis",
-    "gravity",
-]
-
-
-class Kernels(NamedTuple):
-    """A robot's compiled kernels (each a ``controller._jit.jit`` function).
-
-    fkine(q, a_k) -> x; jacobian(q, a_k) -> J; jacobian_dot(q, qd, a_k) -> dJ/dt at fixed
-    a_k; Y_k(q, xi) with J(q) xi = Y_k(q, xi) a_k (eq. 3); Y_d(q, qd, z, zd) with
-    M zd + C z + g = Y_d a_d (eq. 4); inertia(q, a_d) -> M; coriolis(q, qd, a_d) -> C with
-    Mdot - 2C skew-symmetric; gravity(q, a_d) -> g.
-    """
-
-    fkine: Callable
-    jacobian: Callable
-    jacobian_dot: Callable
-    Y_k: Callable
-    Y_d: Callable
-    inertia: Callable
-    coriolis: Callable
-    gravity: Callable
-
-
-_REGISTRY: dict[type, Kernels] = {}
-
-
-def register(token_type: type, kernels: Kernels) -> None:
-    """Make the generic functions dispatch on ``token_type`` to ``kernels``."""
-    if not (isinstance(token_type, type) and issubclass(token_type, tuple)):
-        raise TypeError(f"a robot token type must be a NamedTuple class, got {token_type!r}")
-    _REGISTRY[token_type] = kernels
-
-
-def _kernels_of(token) -> Kernels:
-    try:
-        return _REGISTRY[type(token)]
-    except KeyError:
-        raise TypeError(
-            f"no robot model is registered for a token of type {type(token).__name__}; "
-            f"registered: {sorted(t.__name__ for t in _REGISTRY)}"
-        ) from None
-
-
-def _generic(name: str):
-    """Build the generic function ``name`` and its compile-time dispatch for numba."""
-
-    def generic(robot, *args):
-        return getattr(_kernels_of(robot), name)(*args)
-
-    generic.__name__ = generic.__qualname__ = name
-    generic.__doc__ = f"``{name}`` of the robot whose token is ``robot`` (see :class:`Kernels`)."
-
-    @overload(generic)
-    def _dispatch(robot, *args):
-        if isinstance(robot, types.BaseNamedTuple) and robot.instance_class in _REGISTRY:
-            impl = getattr(_REGISTRY[robot.instance_class], name)
-
-            def call(robot, *args):
-                return impl(*args)
-
-            return call
-        return None
-
-    return generic
-
-
-fkine = _generic("fkine")
-jacobian = _generic("jacobian")
-jacobian_dot = _generic("jacobian_dot")
-Y_k = _generic("Y_k")
-Y_d = _generic("Y_d")
-inertia = _generic("inertia")
-coriolis = _generic("coriolis")
-gravity = _generic("gravity")
+from controller.robots.data import RobotData
+from controller.robots.physical import ParameterMap
 
 
 @dataclass(frozen=True)
 class RobotModel:
-    """What a robot model is, beyond its kernels.
+    """A derived robot.
 
     Parameters
     ----------
     name : str
-        Identifier used in scenarios (``robot = "planar2r_tool"``).
-    token : NamedTuple
-        The value passed as first argument to the generic kernels.
+        Its name (the description's).
+    data : RobotData
+        The tables its kernels run on.
     joint_names, task_names, ak_names, ad_names : tuple of str
-        Names of q, x, a_k and a_d components, for reports and scenario keys.
+        Names of the q, x, a_k and a_d components, for reports and scenario keys.
     physical_defaults : mapping
-        Default physical parameters (SI), the keys :attr:`parameters` accepts.
-    parameters : callable
-        ``parameters(physical) -> (a_d, a_k)``: the true parameter vectors for the given
-        physical parameters (missing keys take their defaults).
+        The description's physical parameters (SI), in their order.
+    pmap : ParameterMap
+        physical -> (a_d, a_k).
     folder : str, optional
-        The derived folder the model was loaded from (``model.toml``, ``kernels.py``, ...).
-    joint_kinds : tuple of str, optional
-        "revolute" (continuous joints included) or "prismatic" for each joint; empty means
-        all revolute. A prismatic joint's q is in m, its qd in m/s, its tau in N.
+        The derived folder (description.toml, model.toml).
+    joint_kinds : tuple of str
+        "revolute" (continuous joints included) or "prismatic" for each joint.
     """
 
     name: str
-    token: tuple
+    data: RobotData = field(repr=False)
     joint_names: tuple[str, ...]
     task_names: tuple[str, ...]
     ak_names: tuple[str, ...]
     ad_names: tuple[str, ...]
     physical_defaults: Mapping[str, float] = field(repr=False)
-    parameters: Callable[[Mapping[str, float]], tuple[np.ndarray, np.ndarray]] = field(
-        repr=False
-    )
+    pmap: ParameterMap = field(repr=False)
     folder: str | None = None
     joint_kinds: tuple[str, ...] = ()
 
@@ -153,8 +61,32 @@ class RobotModel:
         return self.joint_kinds[i] if self.joint_kinds else "revolute"
 
     @property
+    def token(self) -> RobotData:
+        """What a law's parameters carry as ``robot``: the data."""
+        return self.data
+
+    @property
     def n(self) -> int:
         return len(self.joint_names)
+
+    @property
+    def m(self) -> int:
+        """Task components: positions, then 3 orientation rows."""
+        return len(self.task_names)
+
+    @property
+    def m_pos(self) -> int:
+        return self.data.m_pos
+
+    @property
+    def orientation(self) -> bool:
+        return bool(self.data.orient)
+
+    @property
+    def nx(self) -> int:
+        """Entries of x as the task-space sensor gives it: positions, then a unit quaternion
+        (w, x, y, z) when the task has an orientation."""
+        return self.m_pos + 4 * self.data.orient
 
     @property
     def n_ak(self) -> int:
@@ -164,12 +96,61 @@ class RobotModel:
     def n_ad(self) -> int:
         return len(self.ad_names)
 
-    def true_parameters(self, physical: Mapping[str, float] | None = None):
-        """(a_d, a_k) for ``physical`` (defaults where a key is missing)."""
+    @property
+    def redundant(self) -> bool:
+        return self.m < self.n
+
+    def physical_vector(self, physical: Mapping[str, float] | None = None) -> np.ndarray:
         unknown = set(physical or {}) - set(self.physical_defaults)
         if unknown:
             raise KeyError(
                 f"robot {self.name!r} has no physical parameter {sorted(unknown)}; "
                 f"expected some of {sorted(self.physical_defaults)}"
             )
-        return self.parameters({**self.physical_defaults, **(physical or {})})
+        values = {**self.physical_defaults, **(physical or {})}
+        return np.array([float(values[k]) for k in self.physical_defaults])
+
+    def true_parameters(self, physical: Mapping[str, float] | None = None):
+        """(a_d, a_k) for ``physical`` (defaults where a key is missing)."""
+        return self.pmap(self.data, self.physical_vector(physical))
+
+    def parameters(self, physical: Mapping[str, float]):
+        """(a_d, a_k) for the full mapping ``physical`` (every key of the defaults)."""
+        return self.true_parameters(physical)
+
+    # -- kernels -----------------------------------------------------------------------
+
+    @property
+    def kernels(self):
+        """The compiled kernels of this robot (:mod:`controller.robots.backend`)."""
+        from controller.robots.backend import kernels_for
+
+        return kernels_for(self.data)
+
+    def fkine(self, q, a_k) -> np.ndarray:
+        return self.kernels.fkine(q, a_k)
+
+    def rotation(self, q) -> np.ndarray:
+        """The tip's rotation matrix in the base frame."""
+        return self.kernels.orientation(q)
+
+    def jacobian(self, q, a_k) -> np.ndarray:
+        return self.kernels.jacobian(q, a_k)
+
+    def jacobian_dot(self, q, qd, a_k) -> np.ndarray:
+        return self.kernels.jacobian_dot(q, qd, a_k)
+
+    def Y_k(self, q, xi) -> np.ndarray:
+        return self.kernels.Y_k(q, xi)
+
+    def Y_d(self, q, qd, z, zd) -> np.ndarray:
+        return self.kernels.Y_d(q, qd, z, zd)
+
+    def inertia(self, q, a_d) -> np.ndarray:
+        return self.kernels.inertia(q, a_d)
+
+    def coriolis(self, q, qd, a_d) -> np.ndarray:
+        return self.kernels.coriolis(q, qd, a_d)
+
+    def gravity(self, q, a_d) -> np.ndarray:
+        return self.kernels.gravity(q, a_d)

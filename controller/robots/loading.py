@@ -1,22 +1,23 @@
-"""A derived folder as a :class:`~controller.robots.base.RobotModel`.
+"""Derived robots as :class:`~controller.robots.base.RobotModel`: from a folder, or bundled.
 
-:func:`load` imports the folder's generated ``kernels.py`` (once per digest and process),
-registers its token type with its kernels, and builds the model from ``model.toml``.
-:func:`bundled` derives a description shipped in ``controller/robots/descriptions`` on
-first use (through the cache) and loads it.
+A derived folder is data, and is read as data. :func:`load` reads its description.toml (a
+robot TOML, through the bounded reader), derives it with this installation into the cache
+(:mod:`.derive.cache`, keyed by content), and checks that the folder's model.toml says the
+same as the cache's: a folder whose description.toml was edited after the derivation (an
+axis reversed), or whose model.toml was, is refused with a message saying to derive again.
+The model is built from the cache's tables, checked field by field
+(:func:`~.derive.store.read_tables`). Nothing from the folder is executed or imported.
+
+:func:`bundled` derives a description shipped in ``controller/robots/descriptions``.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
-import numpy as np
-
-from controller.robots.base import Kernels, RobotModel, register
-from controller.robots.derive import cache, store
 from controller.robots import description
+from controller.robots.base import RobotModel
+from controller.robots.derive import cache, store
 
 DESCRIPTIONS = Path(__file__).resolve().parent / "descriptions"
 _LOADED: dict[str, RobotModel] = {}
@@ -29,22 +30,21 @@ def bundled_names() -> list[str]:
 def bundled(name: str) -> RobotModel:
     """The bundled robot ``name``, derived on first use."""
     path = DESCRIPTIONS / f"{name}.toml"
-    if not path.is_file():
+    if name not in bundled_names():
         raise KeyError(f"unknown robot model {name!r}; expected one of {bundled_names()}")
-    return load(cache.derived_folder(description.read(path)))
+    return _from_cache(description.read(path))
 
 
-def _import(folder: Path, token: str):
-    module_name = f"robocosim_robot_{token}"
-    if module_name in sys.modules:
-        return sys.modules[module_name]
-    spec = importlib.util.spec_from_file_location(module_name, folder / "kernels.py")
-    if spec is None or spec.loader is None:
-        description.fail(str(folder), "kernels.py", "cannot import it")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[module_name] = module
-    spec.loader.exec_module(module)
-    return module
+def _from_cache(chain) -> RobotModel:
+    entry = cache.derived_folder(chain)
+    key = entry.name
+    if key not in _LOADED:
+        _LOADED[key] = model_of(entry)
+    return _LOADED[key]
+
+
+def _comparable(table: dict) -> dict:
+    return {k: v for k, v in table.items() if k != "digest"}
 
 
 def load(folder: Path | str) -> RobotModel:
@@ -54,29 +54,34 @@ def load(folder: Path | str) -> RobotModel:
         if not (folder / name).is_file():
             description.fail(str(folder), name, "missing; expected a folder written by "
                                                 "`robocosim robot derive`")
-    table = store.read_table(folder)
-    token = table["token"]
-    if token in _LOADED:
-        return _LOADED[token]
-    module = _import(folder, token)
-    token_type = type(module.TOKEN)
-    register(token_type, Kernels(module.fkine, module.jacobian, module.jacobian_dot,
-                                 module.Y_k, module.Y_d, module.inertia, module.coriolis,
-                                 module.gravity))
-    defaults = {p["name"]: p["value"] for p in table["physical"]}
+    chain = description.read(folder / "description.toml")
+    model = _from_cache(chain)
+    mine = store.read_table(folder)
+    if _comparable(mine) != _comparable(store.read_table(Path(model.folder))):
+        description.fail(str(folder), "model.toml", "does not match what its "
+                         "description.toml derives (one of them was edited, or another "
+                         "version of robocosim wrote the folder); expected a folder as "
+                         "`robocosim robot derive` writes it: derive it again")
+    return model
 
-    def parameters(physical):
-        a_d, a_k = module.parameters(physical)
-        return np.asarray(a_d, float), np.asarray(a_k, float)
 
-    model = RobotModel(
-        name=table["name"], token=module.TOKEN,
+def model_of(entry: Path) -> RobotModel:
+    """The model of a cache entry (its model.toml, checked)."""
+    table = store.read_table(entry)
+    source = str(entry / "model.toml")
+    data, pmap = store.read_tables(table, source)
+    physical = {p["name"]: float(p["value"]) for p in table["physical"]}
+    sizes = {"joints": data.n, "task": data.m, "a_k": data.p_k, "a_d": data.p_d,
+             "physical": data.n_physical}
+    for key, size in sizes.items():
+        if not isinstance(table.get(key), list) or len(table[key]) != size:
+            description.fail(source, key, f"expected a list of {size} entries")
+    return RobotModel(
+        name=table["name"], data=data,
         joint_names=tuple(j["name"] for j in table["joints"]),
         task_names=tuple(table["task"]),
         ak_names=tuple(e["name"] for e in table["a_k"]),
         ad_names=tuple(e["name"] for e in table["a_d"]),
-        physical_defaults=defaults, parameters=parameters, folder=str(folder),
+        physical_defaults=physical, pmap=pmap, folder=str(entry),
         joint_kinds=tuple("prismatic" if j["type"] == "prismatic" else "revolute"
                           for j in table["joints"]))
-    _LOADED[token] = model
-    return model

@@ -104,9 +104,9 @@ def run_companion(folder: runfolder.RunFolder, a_d, a_k, *, progress=False):
     return master.run(companion, folder.path / COMPANION, progress=progress)
 
 
-def _errors(df, n: int):
-    """Times (s) and dx rows (m) of the rows a law computed (status 0, finite)."""
-    dx = df[[f"dx{i}" for i in range(1, n + 1)]].to_numpy(float)
+def _errors(df, m: int):
+    """Times (s) and dx rows (m, rad) of the rows a law computed (status 0, finite)."""
+    dx = df[[f"dx{i}" for i in range(1, m + 1)]].to_numpy(float)
     ok = (df["status"].to_numpy() == 0) & np.all(np.isfinite(dx), axis=1)
     return df["t"].to_numpy(float)[ok], dx[ok]
 
@@ -122,14 +122,11 @@ def measure_rate(pred: prediction.Prediction, scenario: Scenario, df):
         The transient (m) still left at the start of the error window, extrapolated from
         the end of the fit window at the fitted rate.
     """
-    n = scenario.model.n
-    t, dx = _errors(df, n)
+    m = scenario.model.m
+    t, dx = _errors(df, m)
     if t.size < ratefit.MIN_POINTS:
         return ratefit.RateFit(None, None, int(t.size), "the companion has too few rows"), None
-    x0 = df[[f"x{i}" for i in range(1, n + 1)]].to_numpy(float)[0]
-    v0 = df[[f"xd{i}" for i in range(1, n + 1)]].to_numpy(float)[0]
-    r0 = pred.r[0]
-    zeta0 = pred.loop.state(x0 - r0[:n], v0 - r0[n:2 * n])
+    zeta0 = pred.loop.state(*_error_state(df, m))
     sampled = pred.sampled
     start = ratefit.modal_start(sampled.A, sampled.C, zeta0, scenario.step, t[0],
                                 t[-1] - t[0])
@@ -144,21 +141,33 @@ def measure_rate(pred: prediction.Prediction, scenario: Scenario, df):
 
 def envelope(pred: prediction.Prediction, scenario: Scenario, df, companion_df) -> dict:
     """The sampled model from the run's initial state, at the run's times, against it."""
-    n = scenario.model.n
-    x0 = df[[f"x{i}" for i in range(1, n + 1)]].to_numpy(float)[0]
-    v0 = df[[f"xd{i}" for i in range(1, n + 1)]].to_numpy(float)[0]
+    m = scenario.model.m
+    dx0, dxd0 = _error_state(df, m)
+    r0 = pred.r[0]
     rows = min(len(df), pred.r.shape[0])
-    lin = linear.tracking_error(pred.sampled, pred.r[:rows], pred.loop.state(x0, v0))
-    run_dx = df[[f"dx{i}" for i in range(1, n + 1)]].to_numpy(float)[:rows]
-    comp = np.full((rows, n), np.nan)
+    lin = linear.tracking_error(pred.sampled, pred.r[:rows],
+                                pred.loop.state(r0[:m] + dx0, r0[m:2 * m] + dxd0))
+    run_dx = df[[f"dx{i}" for i in range(1, m + 1)]].to_numpy(float)[:rows]
+    comp = np.full((rows, m), np.nan)
     if companion_df is not None:
-        got = companion_df[[f"dx{i}" for i in range(1, n + 1)]].to_numpy(float)[:rows]
+        got = companion_df[[f"dx{i}" for i in range(1, m + 1)]].to_numpy(float)[:rows]
         comp[:got.shape[0]] = got
     pick = np.arange(0, rows, max(1, int(np.ceil(rows / ENVELOPE_POINTS))))
-    return {"t_s": pred.t[pick], "err_m": np.linalg.norm(lin[pick], axis=1),
-            "run_err_m": np.linalg.norm(run_dx[pick], axis=1),
-            "companion_err_m": np.linalg.norm(comp[pick], axis=1),
-            "distance_m": np.linalg.norm(run_dx[pick] - lin[pick], axis=1)}
+    mp = scenario.model.m_pos     # positions only (m), as the run's metrics
+
+    def norm(rows):
+        return np.linalg.norm(rows[pick][:, :mp], axis=1)
+
+    return {"t_s": pred.t[pick], "err_m": norm(lin), "run_err_m": norm(run_dx),
+            "companion_err_m": norm(comp), "distance_m": norm(run_dx - lin)}
+
+
+def _error_state(df, m: int):
+    """The first row's task error and its rate (dx, dx'): the linear model's coordinates
+    of the run's start, relative to the reference (an orientation's are the rotation vector
+    of R R_d^T and omega - omega_d, as the laws compute them)."""
+    return (df[[f"dx{i}" for i in range(1, m + 1)]].to_numpy(float)[0],
+            df[[f"dxd{i}" for i in range(1, m + 1)]].to_numpy(float)[0])
 
 
 def _configurations(df, n: int, window=None) -> np.ndarray:

@@ -147,23 +147,23 @@ def _cols(row, name: str, n: int) -> np.ndarray:
 
 def neglected(f: Facts) -> list[str]:
     """Terms the model drops, measured on the companion's steady path."""
-    sc, n = f.scenario, f.scenario.model.n
+    sc, n, m = f.scenario, f.scenario.model.n, f.scenario.model.m
     rows = _window_rows(f.companion, sc)
     if len(rows) == 0:
         return []
     ratios = []
     for _, row in rows.iterrows():
         q, qd = _cols(row, "q", n), _cols(row, "qd", n)
-        ref = sc.trajectory.sample([row["t"] - 1e-4, row["t"] + 1e-4])
+        ref = linear.reference_samples(sc.trajectory, [row["t"] - 1e-4, row["t"] + 1e-4])
         if sc.law.command == "torque":
-            jerk = (ref[1, 2 * n:] - ref[0, 2 * n:]) / 2e-4
+            jerk = (ref[1, 2 * m:] - ref[0, 2 * m:]) / 2e-4
             own = linear.held_torque_jerk(sc.model, f.a_d, f.a_k, q, qd, _cols(row, "tau", n))
         else:
-            jerk = 0.5 * (ref[0, 2 * n:] + ref[1, 2 * n:])
+            jerk = 0.5 * (ref[0, 2 * m:] + ref[1, 2 * m:])
             own = robots.jacobian_dot(sc.model.token, q, qd, f.a_k) @ qd
-        scale = np.linalg.norm(jerk)
+        scale = np.linalg.norm(jerk[:sc.model.m_pos])     # position rows, in m/s3
         if scale > 0:
-            ratios.append(np.linalg.norm(own) / scale)
+            ratios.append(np.linalg.norm(own[:sc.model.m_pos]) / scale)
     if not ratios or max(ratios) <= NEGLECTED_TOLERANCE:
         return []
     top = max(ratios)

@@ -25,7 +25,8 @@ class Prediction:
     """The linear model's verdict on a scenario.
 
     Poles are sorted slowest first; rates in 1/s, floors in m; ``t`` (N,) the run's
-    sample times (s) and ``r`` (N, 3n) the reference rows at them.
+    sample times (s) and ``r`` (N, 3m) the reference rows at them, in the m task
+    coordinates (:func:`controller.linear.reference_samples`).
     """
 
     loop: linear.TaskLoop
@@ -62,9 +63,11 @@ def _sorted_z(poles) -> np.ndarray:
 
 
 def _window_norms(scenario: Scenario, t, err) -> tuple[float, float]:
+    """RMS and peak (m) over the error window of the position rows of ``err`` (the
+    run's metrics leave an orientation's rotation rows out in the same way)."""
     lo, hi = scenario.data["error_window"]
     inside = (t >= lo - 1e-9) & (t <= hi + 1e-9)
-    norm = np.linalg.norm(err[inside], axis=1)
+    norm = np.linalg.norm(err[inside][:, :scenario.model.m_pos], axis=1)
     return float(np.sqrt(np.mean(norm**2))), float(np.max(norm))
 
 
@@ -72,8 +75,8 @@ def _continuous_floor(scenario: Scenario, closed: control.StateSpace, z0) -> flo
     """RMS steady error (m) of the continuous loop: exact for a circle, otherwise from a
     response on a grid ten times finer than the step (the input is interpolated)."""
     traj = scenario.trajectory
-    if isinstance(traj, trajectories.Circle) and scenario.model.n >= 2:
-        return linear.circle_floor(closed, traj.omega, traj.radius)
+    if isinstance(traj, trajectories.Circle) and scenario.model.m_pos >= 2:
+        return linear.circle_floor(closed, traj.omega, traj.radius, scenario.model.m_pos)
     t = scenario.start_time + np.arange(10 * scenario.steps + 1) * (scenario.step / 10)
     resp = control.forced_response(closed, t - t[0], linear.reference_samples(traj, t).T, z0)
     return _window_norms(scenario, t, np.atleast_2d(resp.outputs).T)[0]
@@ -85,10 +88,10 @@ def predict(scenario: Scenario, a_d, a_k, servo: linear.Servo | None = None,
     q = scenario.q0 if q is None else np.asarray(q, dtype=float)
     loop = linear.frozen_loop(scenario.law.name, scenario.params, scenario.model, a_d, a_k,
                               q, servo)
-    h, n = scenario.step, scenario.model.n
+    h, m = scenario.step, scenario.model.m
     t = scenario.start_time + np.arange(scenario.steps + 1) * h
     r = linear.reference_samples(scenario.trajectory, t)
-    z0 = loop.state(r[0, :n], r[0, n:2 * n])
+    z0 = loop.state(r[0, :m], r[0, m:2 * m])
     sampled, closed = loop.sampled(h), loop.closed_loop()
     floor_rms, floor_max = _window_norms(scenario, t, linear.tracking_error(sampled, r, z0))
     cont_rms = _continuous_floor(scenario, closed, z0)
@@ -113,7 +116,8 @@ def rate_bound(scenario: Scenario, a_d, a_k, qs) -> dict | None:
     s decays (in the M-norm) no slower than ``s_rate``: lambda_c exactly for the
     estimated-inertia law (V1' = -lambda_c s^T M s), min over q of lambda_min(K) /
     lambda_max(M) for Controllers I and II, of lambda_min(J^T K J) / lambda_max(M) for the
-    transpose-Jacobian baseline. ``outer_rate`` is the kinematic loop's: alpha, or
+    transpose-Jacobian baseline (0 on a redundant arm, whose J^T K J is singular).
+    ``outer_rate`` is the kinematic loop's: alpha, or
     alpha min lambda_min(J J^T) for Controller II. ``rate`` is the smaller.
     """
     law, p, model = scenario.law.name, scenario.params, scenario.model
@@ -127,6 +131,8 @@ def rate_bound(scenario: Scenario, a_d, a_k, qs) -> dict | None:
         outer = p.alpha * min(float(np.linalg.eigvalsh(J @ J.T)[0]) for J in jac)
     if law == "estimated_inertia":
         s_rate = p.lambda_c
+    elif law == "transpose_jacobian" and model.redundant:
+        s_rate = 0.0      # J^T K J is singular on J's null space: nothing damps s there
     elif law == "transpose_jacobian":
         s_rate = min(float(np.linalg.eigvalsh(J.T @ p.K @ J)[0])
                      / float(np.linalg.eigvalsh(robots.inertia(tok, q, a_d))[-1])

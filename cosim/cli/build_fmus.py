@@ -30,7 +30,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Build, print one line per FMU, return 0; a BuildError reaches ``main``."""
     from cosim.cli.export import note_windows
-    from fmus.build import build_bundled
+    from fmus.bundled import build_bundled
 
     for path in build_bundled(out_dir=args.out, force=args.force, windows_binary=True):
         print(path)

@@ -19,9 +19,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     derive = actions.add_parser(
         "derive", help="derive the model, kernels, C library and plant FMUs into DIR",
         description="Derive a_k, a_d, Y_k, Y_d, M, C, g from DESCRIPTION (a .urdf or a robot "
-                    ".toml) and write DIR: the resolved description, model.toml, the numba "
-                    "kernels, the C library, the plant FMU sources and DIR/fmi2/NAME.fmu, "
-                    "DIR/fmi3/NAME.fmu, and a port map. The same content is derived once "
+                    ".toml) and write DIR: the resolved description, model.toml (the robot's "
+                    "tables: frames, slots, bases, the maps to a_k and a_d), the plant FMU's "
+                    "sources and DIR/fmi2/NAME.fmu, DIR/fmi3/NAME.fmu, and a port map. The same content is derived once "
                     "(cached in $ROBOCOSIM_CACHE_DIR or ~/.cache/robocosim). " + RULE)
     derive.add_argument("description", help="a .urdf file or a robot .toml file")
     derive.add_argument("--out", required=True, metavar="DIR", help="the folder to write")
@@ -30,8 +30,13 @@ def add_parser(sub) -> argparse.ArgumentParser:
     derive.add_argument("--lock", metavar="NAME=VALUE,...", help="joints frozen at these "
                         "values (rad or m); other non-active joints are frozen at 0")
     derive.add_argument("--tip", metavar="LINK", help="the link whose origin is the task point")
+    derive.add_argument("--tip-offset", metavar="X,Y,Z", help="a task point off the tip's "
+                        "origin, in the tip's frame (m): a fixed frame TIP_point is added "
+                        "there")
     derive.add_argument("--task", metavar="x,y,z", help="base-frame components of the task "
-                        "space, as many as active joints")
+                        "space: some of x, y, z, then optionally rx,ry,rz (the tip's "
+                        "orientation); at most as many as active joints (fewer: a redundant "
+                        "arm)")
     derive.add_argument("--gravity", metavar="GX,GY,GZ", help="gravity in the base frame "
                         "(m/s2, default 0,0,-9.81)")
     derive.add_argument("--name", help="the robot's name (default: the description's)")
@@ -82,6 +87,8 @@ def options(args):
 
     return Options(name=args.name, joints=_names("joints", args.joints), lock=_locks(args.lock),
                    tip=args.tip, task=_names("task", args.task),
+                   tip_offset=(tuple(_numbers("tip-offset", args.tip_offset, 3))
+                               if args.tip_offset else None),
                    gravity=tuple(_numbers("gravity", args.gravity, 3)) if args.gravity
                    else None)
 

@@ -99,14 +99,16 @@ class PlantInstance(ABC):
     # -- set-up ---------------------------------------------------------------------------
 
     def fail(self, function: str, status: int | None, time: float | None,
-             kind: type[FmuError] = FmuError) -> FmuError:
+             kind: type[FmuError] = FmuError, mark: int | None = None) -> FmuError:
         """The exception for ``function`` having returned ``status`` at ``time``, quoting
-        what the FMU logged during that call; after ERROR (or FATAL) the instance may only be
+        what the FMU logged during that call (the lines after ``mark``, a
+        :attr:`MessageLog.count <cosim.fmu.logger.MessageLog.count>` taken before it; by
+        default the one this instance took); after ERROR (or FATAL) the instance may only be
         freed (or not even that)."""
         self._fatal = self._fatal or status == FATAL
         self._error = self._error or (status is not None and status >= ERROR)
         label = logger._label(status) if status is not None else "failed"
-        detail = self.log.since(self._mark)
+        detail = self.log.since(self._mark if mark is None else mark)
         return kind(f"returned {label}" + (f"; the FMU logged: {detail}" if detail else ""),
                     fmu=self.info.name, function=function, time=time)
 

@@ -32,6 +32,8 @@ class MessageLog:
         self.limit: int | None = None
         self.written = 0
         self.count = 0                 # lines added so far (a mark for :meth:`since`)
+        self._cursor = None            # see :meth:`follow`
+        self._tags: deque[int | None] = deque(maxlen=keep)
 
     def add(self, status: int, category: bytes | None, message: bytes | None) -> None:
         try:
@@ -39,10 +41,30 @@ class MessageLog:
             cat = (category or b"").decode("utf-8", "replace")
             line = f"[{_label(status)}] {cat + ': ' if cat else ''}{text}"
             self.messages.append(line)
+            self._tags.append(None if self._cursor is None else int(self._cursor[0]))
             self.count += 1
             self._copy(line)
         except Exception:  # a logger must never raise into the FMU
             pass
+
+    def follow(self, cursor) -> None:
+        """Tag every line added from now on with ``cursor[0]`` (None: stop).
+
+        Compiled code that makes many FMI calls in one go (the master's compiled loop) sets
+        ``cursor[0]`` (an int64 array) to an increasing number before each call, so that
+        :meth:`count_before` tells afterwards which lines a failing call logged.
+        """
+        self._cursor = cursor
+
+    def count_before(self, call: int) -> int:
+        """The count before the first line tagged ``call`` or later: a mark for
+        :meth:`since` taken just before the call :meth:`follow`'s cursor numbered ``call``."""
+        trailing = 0
+        for tag in reversed(self._tags):
+            if tag is None or tag < call:
+                break
+            trailing += 1
+        return self.count - trailing
 
     def attach(self, sink: IO[str], limit: int | None = None) -> None:
         """From now on copy messages to ``sink`` (at most ``limit`` characters, then one
@@ -67,6 +89,7 @@ class MessageLog:
     def add_line(self, line: str) -> None:
         """Add a line formatted by another MessageLog (e.g. in a worker process)."""
         self.messages.append(line)
+        self._tags.append(None)
         self.count += 1
         if self.sink is not None:
             self._copy(line)

@@ -25,9 +25,9 @@ def task_error_limit(scenario: Scenario, x0: np.ndarray) -> tuple[float, str | N
     given = scenario.data["limits"].get("max_task_error_m")
     if given is not None:
         return float(given), None
-    n = scenario.model.n
-    e0 = float(np.linalg.norm(np.asarray(x0) - scenario.trajectory.sample(
-        scenario.start_time)[0, :n]))
+    m_pos = scenario.model.m_pos
+    e0 = float(np.linalg.norm(np.asarray(x0)[:m_pos] - scenario.trajectory.sample(
+        scenario.start_time)[0, :m_pos]))
     size, what = max((e0, "the initial error"),
                      (scenario.trajectory.extent(), "the trajectory's extent"),
                      (SMALLEST_SIZE, "the smallest task size"))

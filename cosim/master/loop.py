@@ -24,11 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
-from controller._jit import compiled_for
 from cosim import fmu as fmu_access
 from cosim.master import budget
-from cosim.master import cycle as cyc
-from cosim.master import pacing
+from cosim.master import layout, native_loop, pacing
+from controller.laws.base import sizes_of
 from cosim.master.limits import task_error_limit
 from cosim.master.metrics import MetricsAccumulator
 from cosim.master.recorder import Recorder
@@ -56,26 +55,36 @@ JOINT_UNITS = {"revolute": ("rad", "rad/s", "N.m", "rad/s"),
                "prismatic": ("m", "m/s", "N", "m/s")}
 
 
+def robot_manifest(model) -> dict:
+    """The manifest's ``robot`` entry: the model, its parameters' names, joints and task."""
+    return {"model": model.name, "ak_names": model.ak_names, "ad_names": model.ad_names,
+            "joints": model.n, "task": list(model.task_names),
+            "redundant": bool(model.redundant)}
+
+
 def columns(scenario: Scenario) -> dict[str, str]:
-    """Time-series columns and their units, in record order (:func:`cosim.master.cycle.layout`)."""
+    """Time-series columns and their units, in record order (:func:`cosim.master.layout.layout`)."""
     m, torque = scenario.model, scenario.law.command == "torque"
     idx = range(1, m.n + 1)
     joint = [JOINT_UNITS[m.joint_kind(i - 1)] for i in idx]
+    sz = sizes_of(m)
+    names, units = layout.task_names(sz), layout.task_units(sz)
     cols = {"step": "1", "t": "s"}
     cols.update({f"q{i}": joint[i - 1][0] for i in idx})
     cols.update({f"qd{i}": joint[i - 1][1] for i in idx})
-    for sig, unit in (("x", "m"), ("xd", "m/s"), ("x_d", "m"), ("xd_d", "m/s"),
-                      ("xdd_d", "m/s2")):
-        cols.update({f"{sig}{i}": unit for i in idx})
+    for sig in ("x", "xd", "x_d", "xd_d", "xdd_d"):
+        cols.update(dict(zip(names[sig], units[sig])))
     cols.update({f"tau{i}" if torque else f"qd_cmd{i}": joint[i - 1][2 if torque else 3]
                  for i in idx})
     if scenario.law.adapts_dynamics:
         cols.update({f"ahat_d{i}": "model" for i in range(1, m.n_ad + 1)})
     cols.update({f"ahat_k{i}": "m" for i in range(1, m.n_ak + 1)})
-    for sig, unit in (("dx", "m"), ("dxd", "m/s")):
-        cols.update({f"{sig}{i}": unit for i in idx})
+    for sig in ("dx", "dxd"):
+        cols.update(dict(zip(names[sig], units[sig])))
     cols.update({f"s{i}": joint[i - 1][1] for i in idx})
-    cols.update({"det_J_hat": "m2", "projected": "1", "status": "1"})
+    # det J (square) or sqrt(det(J J^T)) (redundant): a length per position row
+    det_unit = {1: "m", 2: "m2", 3: "m3"}[m.m_pos]
+    cols.update({"det_J_hat": det_unit, "projected": "1", "status": "1"})
     return cols
 
 
@@ -112,8 +121,7 @@ def manifest(scenario: Scenario, setup: plant_setup.PlantSetup, cols: dict) -> d
                 "port_map": setup.ports.source, "parameters": setup.parameters},
         "law": {"name": scenario.law.name, "title": scenario.law.title,
                 "equations": scenario.law.equations, "command": scenario.law.command},
-        "robot": {"model": scenario.model.name, "ak_names": scenario.model.ak_names,
-                  "ad_names": scenario.model.ad_names},
+        "robot": robot_manifest(scenario.model),
         "true_parameters": setup.true_parameters,
         "step_order": "sample y_k, law step, set u_k, doStep(t_k, h); zero-order hold",
         "columns": cols,
@@ -135,15 +143,23 @@ class _Loop:
         ys, yo = ports.output_scaling()
         inp = ports.input_for(scenario.law.command)
         lim = scenario.data["limits"]
-        self.task_limit = task_error_limit(scenario, (ys * plant.y + yo)[2 * n:3 * n])
-        self.cols = cyc.layout(n, scenario.theta0.size)
-        self.conv = cyc.conversions(ys, yo, inp.scale, inp.offset, self.task_limit[0],
+        x0 = (ys * plant.y + yo)[2 * n:2 * n + scenario.model.m_pos]
+        self.task_limit = task_error_limit(scenario, x0)
+        self.cols = layout.layout(sizes_of(scenario.model), scenario.theta0.size)
+        self.conv = layout.conversions(ys, yo, inp.scale, inp.offset, self.task_limit[0],
                                     lim["max_joint_speed_rad_s"], lim["max_abs_command"])
         self.theta = scenario.theta0.astype(float).copy()
         self.theta_next = np.empty_like(self.theta)
-        self.step_fn = compiled_for(cyc.cycle, scenario.params, self.conv, self.theta.copy(),
-                                    self.theta_next.copy(), plant.y.copy(), plant.u.copy(),
-                                    recorder.block.copy(), 0, scenario.step)
+        self.step_fn = native_loop.cycle_function(scenario, self.conv)
+        self.numba = self.step_fn is None
+        if self.numba:
+            from controller._jit import compiled_for
+            from cosim.master import cycle as cyc
+
+            self.step_fn = compiled_for(cyc.cycle, scenario.params, self.conv,
+                                        self.theta.copy(), self.theta_next.copy(),
+                                        plant.y.copy(), plant.u.copy(), recorder.block.copy(),
+                                        0, scenario.step)
         self.k = 0                       # rows recorded so far
         self.steps = 0                   # doSteps completed
         self.verdict = (0, None)         # (status code, t)
@@ -247,12 +263,19 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
 
 def _simulate(scenario, setup, plant, folder, cols, progress, on_flush) -> dict:
     recorder = Recorder(folder / "timeseries", cols, BLOCK_ROWS)
-    acc = MetricsAccumulator(cyc.layout(scenario.model.n, scenario.theta0.size),
-                             scenario.model.n, scenario.data["error_window"],
-                             scenario.law.command == "torque")
-    with _slow_notice(f"compiling {scenario.law.name} for {scenario.model.name} (numba; "
-                      f"cached after the first run)...", progress):
+    acc = MetricsAccumulator(layout.layout(sizes_of(scenario.model), scenario.theta0.size),
+                             scenario.data["error_window"], scenario.law.command == "torque")
+    if native_loop.unsupported(scenario, plant) is None:
+        # the compiled loop: the law, the cycle and the block of steps in C
+        loop = native_loop.NativeLoop(scenario, setup, plant, recorder, acc, on_flush)
+    elif native_loop.available(scenario):
+        # a plant in a worker process: one step at a time, the cycle in C
         loop = _Loop(scenario, setup, plant, recorder, acc, on_flush)
+    else:
+        # the numba reference (ROBOCOSIM_KERNELS=numba)
+        with _slow_notice(f"compiling {scenario.law.name} for {scenario.model.name} "
+                          f"(numba; cached after the first run)...", progress):
+            loop = _Loop(scenario, setup, plant, recorder, acc, on_flush)
     # -- paced runs (issue 23): the same loop, each step held to a wall-clock deadline
     paced = pacing.PacedBlocks.of(scenario, loop)
     blocks = loop.block if paced is None else paced.block
@@ -282,8 +305,8 @@ def _metrics(scenario, loop: _Loop, acc: MetricsAccumulator,
     last_row = scenario.start_time + (loop.k - 1) * scenario.step if loop.k else None
     stopped = (failure[1] if failure[1] is not None else last_row) if failure else t_div
     limit, why = loop.task_limit
-    verdict = cyc.STATUS_NAMES[code] if code else None
-    if code == cyc.TASK_ERROR_LIMIT:
+    verdict = layout.STATUS_NAMES[code] if code else None
+    if code == layout.TASK_ERROR_LIMIT:
         verdict = f"{verdict} = {limit:.3g} m" + (f" ({why})" if why else "")
     return {
         "scenario": scenario.name,

@@ -13,12 +13,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from cosim.plant.portmap import INPUTS, OUTPUTS, PortMap
+from cosim.plant.portmap import INPUTS, Y_ORDER, PortMap
 from robocosim.errors import PortMapError
 
 #: Each SI unit of a signal as exponents of the SI base units (FMI BaseUnit), radians aside.
 SI_DIMENSIONS = {"N.m": {"kg": 1, "m": 2, "s": -2}, "N": {"kg": 1, "m": 1, "s": -2},
-                 "rad/s": {"s": -1}, "rad": {}, "m": {"m": 1}, "m/s": {"m": 1, "s": -1}}
+                 "rad/s": {"s": -1}, "rad": {}, "m": {"m": 1}, "m/s": {"m": 1, "s": -1},
+                 "1": {}}
 #: Allowed (causalities, variabilities) of what a port map names.
 ROLES = {"input": (("input",), ("continuous", "discrete")),
          "output": (("output", "local"), ("continuous", "discrete")),
@@ -38,7 +39,8 @@ def groups(portmap: PortMap) -> list[tuple[str, str, tuple[str, ...]]]:
     """(where, role, variables) of everything the map names: signals, then start values."""
     out = [(f"signals.{name}", "input", portmap.signals[name].variables)
            for name in INPUTS if name in portmap.signals]
-    out += [(f"signals.{name}", "output", portmap.signals[name].variables) for name in OUTPUTS]
+    out += [(f"signals.{name}", "output", portmap.signals[name].variables) for name in Y_ORDER
+            if name in portmap.signals]
     out += [(f"start.{key}", "start", names) for key, names in portmap.start.items()]
     return out
 
@@ -122,7 +124,7 @@ def unit_problems(portmap: PortMap, info, signal: str, group: str | None = None)
         si = portmap.si_unit(signal, i)
         if dims != SI_DIMENSIONS[si]:
             joint = (f" (joint {i + 1} is {portmap.joint_kind(i)}: the port map's joints key)"
-                     if signal not in ("x", "xd") else "")
+                     if signal in ("tau", "qd_cmd", "q", "qd") else "")
             problems.append(f"{where}: {name!r} is in {unit.name!r}, which {info.name} defines "
                             f"as {unit.exponents or 'dimensionless'}; {signal} needs {si}"
                             f"{joint}")

@@ -20,9 +20,11 @@ A port map is a TOML file::
     unit = "mm"                         # in other units is converted (scale checked
     scale = 0.001                       # against the FMU's factor)
 
-Signals: ``tau`` and ``qd_cmd`` (inputs; a law uses the one of its command kind) and
-``q``, ``qd``, ``x``, ``xd`` (outputs, all required). The bundled plant's map is
-``cosim/plant/portmaps/planar2r.toml``.
+Signals: ``tau`` and ``qd_cmd`` (inputs; a law uses the one of its command kind, one
+variable per joint), ``q``, ``qd`` (outputs, one per joint), ``x``, ``xd`` (outputs, one per
+position component of the task), and, for a task with an orientation, ``orientation`` (the
+tip's unit quaternion w, x, y, z in the base frame) and ``omega`` (its angular velocity in
+the base frame, rad/s). The bundled plant's map is ``cosim/plant/portmaps/planar2r.toml``.
 
 :func:`cosim.plant.fit.check_against` checks a map against an FMU's description (no
 binary loaded). A map names each variable once (the same input may serve both command
@@ -44,7 +46,12 @@ from robocosim.tomlio import load_toml
 
 INPUTS = ("tau", "qd_cmd")
 OUTPUTS = ("q", "qd", "x", "xd")
-SI_UNITS = {"tau": "N.m", "qd_cmd": "rad/s", "q": "rad", "qd": "rad/s", "x": "m", "xd": "m/s"}
+#: Outputs of a task with an orientation, both or neither.
+ORIENTATION_OUTPUTS = ("orientation", "omega")
+#: The order of the outputs the controller reads: y = [q, qd, x (+ quaternion), xd (+ omega)].
+Y_ORDER = ("q", "qd", "x", "orientation", "xd", "omega")
+SI_UNITS = {"tau": "N.m", "qd_cmd": "rad/s", "q": "rad", "qd": "rad/s", "x": "m", "xd": "m/s",
+            "orientation": "1", "omega": "rad/s"}
 JOINT_KINDS = ("revolute", "prismatic")
 #: The SI units of the joint signals of a prismatic joint (a revolute one's: SI_UNITS).
 PRISMATIC_UNITS = {"tau": "N", "qd_cmd": "m/s", "q": "m", "qd": "m/s"}
@@ -113,12 +120,26 @@ class PortMap:
                                f"has no [signals.{name}]")
         return self.signals[name]
 
+    @property
+    def orientation(self) -> bool:
+        return "orientation" in self.signals
+
+    @property
+    def n(self) -> int:
+        return len(self.signals["q"].variables)
+
+    @property
+    def m_pos(self) -> int:
+        return len(self.signals["x"].variables)
+
     def output_variables(self) -> list[str]:
-        return [v for name in OUTPUTS for v in self.signals[name].variables]
+        """The outputs in the order of y (:data:`Y_ORDER`)."""
+        return [v for name in Y_ORDER if name in self.signals
+                for v in self.signals[name].variables]
 
     def output_scaling(self) -> tuple[np.ndarray, np.ndarray]:
-        """(scale, offset) for the concatenated outputs [q, qd, x, xd]."""
-        ports = [self.signals[name] for name in OUTPUTS]
+        """(scale, offset) for the concatenated outputs in the order of y."""
+        ports = [self.signals[name] for name in Y_ORDER if name in self.signals]
         return (np.concatenate([p.scale for p in ports]),
                 np.concatenate([p.offset for p in ports]))
 
@@ -216,8 +237,8 @@ PARAMETER_UNIT = (
 )
 #: Keys of one [signals.NAME] table.
 SIGNAL = (
-    Key("variables", Names(), "the FMU variables, one per joint (= per task coordinate), "
-        "in order"),
+    Key("variables", Names(), "the FMU variables in order: one per joint (tau, qd_cmd, q, "
+        "qd), per position component of the task (x, xd), 4 (orientation) or 3 (omega)"),
     Key("unit", Text(), "the unit the FMU must declare for them (checked)", default=None,
         default_text="not checked"),
     Key("scale", PerVariable(nonzero=True), "SI value = scale * FMU value + offset; must equal "
@@ -239,8 +260,12 @@ SIGNALS = {
     "qd_cmd": ("input", "rad/s", "joint-velocity commands (velocity laws)"),
     "q": ("output", "rad", "joint angles (encoders); required"),
     "qd": ("output", "rad/s", "joint velocities; required"),
-    "x": ("output", "m", "task-space position (the sensor); required"),
-    "xd": ("output", "m/s", "task-space velocity; required"),
+    "x": ("output", "m", "the task's position components (the sensor); required"),
+    "xd": ("output", "m/s", "their rates; required"),
+    "orientation": ("output", "1", "the tip's orientation, a unit quaternion (w, x, y, z) in "
+                    "the base frame: 4 variables; required for a task with rx, ry, rz"),
+    "omega": ("output", "rad/s", "the tip's angular velocity in the base frame: 3 variables; "
+              "with orientation"),
 }
 
 
@@ -280,9 +305,7 @@ def parse(data: Mapping, source: str) -> PortMap:
         fail("signals", f"missing output signal(s) {missing}; q, qd, x, xd are all required")
     signals = {name: _port(name, spec, fail) for name, spec in raw.items()}
     sizes = {name: len(p.variables) for name, p in signals.items()}
-    if len(set(sizes.values())) != 1:
-        fail("signals", f"signals have different sizes {sizes}; every signal has one "
-                        f"variable per joint (= per task coordinate)")
+    _check_sizes(sizes, fail)
     start = read_all(top["start"], START, fail, "start.", {"n": sizes["q"]})
     if top["joints"] is not None and len(top["joints"]) != sizes["q"]:
         fail("joints", f"expected {sizes['q']} joint kinds (one per variable of the signals), "
@@ -294,17 +317,38 @@ def parse(data: Mapping, source: str) -> PortMap:
                    top["joints"])
 
 
+def _check_sizes(sizes: Mapping[str, int], fail) -> None:
+    joint = {k: v for k, v in sizes.items() if k in ("tau", "qd_cmd", "q", "qd")}
+    if len(set(joint.values())) != 1:
+        fail("signals", f"the joint signals have different sizes {joint}; expected one "
+                        "variable per joint in each")
+    if sizes["x"] != sizes["xd"] or not 1 <= sizes["x"] <= 3:
+        fail("signals", f"x has {sizes['x']} variables and xd {sizes['xd']}; expected the "
+                        "same number, 1 to 3 (the task's position components)")
+    present = [k for k in ORIENTATION_OUTPUTS if k in sizes]
+    if present and len(present) != 2:
+        fail("signals", f"{present[0]} without {ORIENTATION_OUTPUTS[present[0] == 'orientation']}"
+                        "; expected both orientation (4 variables) and omega (3) or neither")
+    for name, size in (("orientation", 4), ("omega", 3)):
+        if name in sizes and sizes[name] != size:
+            fail(f"signals.{name}", f"{sizes[name]} variables; expected {size}")
+    m = sizes["x"] + (3 if present else 0)
+    if m > sizes["q"]:
+        fail("signals", f"{m} task components for {sizes['q']} joints; expected at most "
+                        f"{sizes['q']}")
+
+
 def _named_once(signals: Mapping[str, Port], start: Mapping[str, tuple], fail) -> None:
     """Refuse a variable named twice: in one signal, in two outputs, in two [start] keys.
     (tau and qd_cmd may share variables: a run uses one of them.)"""
-    groups = [(f"signals.{n}", signals[n].variables) for n in OUTPUTS]
+    groups = [(f"signals.{n}", signals[n].variables) for n in Y_ORDER if n in signals]
     groups += [(f"signals.{n}", signals[n].variables) for n in INPUTS if n in signals]
     groups += [(f"start.{k}", names) for k, names in start.items()]
     for where, names in groups:
         twice = sorted({v for v in names if names.count(v) > 1})
         if twice:
             fail(where, f"maps {twice[0]!r} twice; a variable carries one signal of one joint")
-    for family in (OUTPUTS, tuple(start)):
+    for family in (Y_ORDER, tuple(start)):
         seen: dict[str, str] = {}
         for where, names in groups:
             if where.split(".", 1)[1] not in family:

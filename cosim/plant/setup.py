@@ -36,7 +36,7 @@ def fmu_file(scenario: Scenario) -> Path:
     """The FMU the scenario names; the bundled one is built if missing or stale."""
     path = scenario.fmu_path()
     if path is None:
-        from fmus.build import ensure_bundled
+        from fmus.bundled import ensure_bundled
 
         return ensure_bundled(scenario.plant["fmi_version"])
     if not path.is_file():
@@ -108,10 +108,15 @@ def prepare(scenario: Scenario) -> PlantSetup:
     ports = portmaps.load(scenario.ports_path())
     command = scenario.law.command
     fit.check_against(ports, info, command, interface)
-    n = len(ports.signals["q"].variables)
-    if n != scenario.model.n:
-        raise PortMapError(f"{ports.source}: maps {n} joints; the robot model "
-                           f"{scenario.model.name} has {scenario.model.n}")
+    model = scenario.model
+    if ports.n != model.n:
+        raise PortMapError(f"{ports.source}: maps {ports.n} joints; the robot model "
+                           f"{model.name} has {model.n}")
+    if ports.m_pos != model.m_pos or ports.orientation != model.orientation:
+        has = "with" if ports.orientation else "without"
+        raise PortMapError(f"{ports.source}: maps {ports.m_pos} position components {has} an "
+                           f"orientation; the task of {model.name} is {list(model.task_names)}"
+                           " (orientation and omega signals for rx, ry, rz)")
     check_joint_kinds(ports, scenario.model)
     own = scenario.plant["parameters"]
     parameters = {**ports.parameters_for(command), **own,

@@ -16,8 +16,10 @@ NAME = Key("name", PlainName(), "the scenario's name; names the default run fold
 TOP: tuple[Key, ...] = (
     NAME,
     Key("description", Text(), "one line for the report", default=""),
-    Key("robot", Text(), "the robot model the law is written for: a bundled one (planar2r, "
-        "elbow3r) or the folder robocosim robot derive wrote (relative to this file)",
+    Key("robot", Text(), "the robot model the law is written for: a bare name is a bundled "
+        "robot (planar2r, elbow3r); a path (holding a /, or starting with . or ~) is a "
+        "folder robocosim robot derive wrote, relative to this file (./NAME for one next to "
+        "it); a bare name that is also such a folder is refused as ambiguous",
         default="planar2r"),
     Key("duration", Number(positive=True), "length of the run; a whole number of steps", "s"),
     Key("step", Number(positive=True), "communication (sampling) period h; a whole multiple "

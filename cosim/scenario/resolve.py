@@ -81,11 +81,15 @@ def resolve(raw: Mapping, source: str, base_dir: Path, *, default_name: str | No
     data: dict[str, Any] = {"name": _name(top["name"], default_name, fail),
                             "description": top["description"], "robot": top["robot"]}
     model = _robot(data["robot"], Path(base_dir), fail)
+    if is_path(data["robot"]):
+        # the resolved table is rerun from the run folder: the folder it names, absolute
+        data["robot"] = str(robot_folder(data["robot"], Path(base_dir)))
     _timing(top, raw, data, fail)
     data["plant"] = _plant(top["plant"], fail)
     spec, params, data["law"] = _law(top["law"], model, fail)
     trajectory = trajectories.from_mapping(
-        top["trajectory"], model.n, lambda key, message: fail(f"trajectory.{key}", message))
+        top["trajectory"], model.m_pos, lambda key, message: fail(f"trajectory.{key}", message),
+        model.orientation)
     data["trajectory"] = dict(top["trajectory"])
     q0, qd0, theta0, data["initial"] = _initial(top["initial"], model, spec, fail)
     # a limit computed by the master (the task-relative default) stays out of the table
@@ -112,16 +116,35 @@ def _name(name: str | None, default: str | None, fail) -> str:
         fail("name", f"{exc} (the file name); set name = ... in the file")
 
 
-def _robot(value: str, base_dir: Path, fail) -> robots.RobotModel:
-    """A bundled robot by name, or the folder ``robocosim robot derive`` wrote (a path
-    relative to the scenario file)."""
-    if value in robots.bundled_names():
-        return robots.get(value)
+def is_path(value: str) -> bool:
+    """A robot given as a folder: it holds a / (or \\), or starts with . or ~."""
+    return "/" in value or "\\" in value or value.startswith((".", "~"))
+
+
+def robot_folder(value: str, base_dir: Path) -> Path:
+    """The derived folder a path-form robot names (relative to the scenario file)."""
     folder = Path(value).expanduser()
-    folder = folder if folder.is_absolute() else base_dir / folder
+    return (folder if folder.is_absolute() else base_dir / folder).resolve()
+
+
+def _robot(value: str, base_dir: Path, fail) -> robots.RobotModel:
+    """A bundled robot by a bare name, or the folder ``robocosim robot derive`` wrote when
+    the value is a path (:func:`is_path`; relative to the scenario file)."""
+    bundled = ", ".join(robots.bundled_names())
+    if not is_path(value):
+        if value in robots.bundled_names():
+            if (base_dir / value / "model.toml").is_file():
+                fail("robot", f"{value!r} is a bundled robot, and {base_dir / value} is a "
+                              f"derived folder too; write \"./{value}\" for the folder (a "
+                              "bare name means a bundled robot)")
+            return robots.get(value)
+        hint = (f"; for the folder {base_dir / value}, write \"./{value}\" (a bare name means "
+                "a bundled robot)") if (base_dir / value).is_dir() else ""
+        fail("robot", f"{value!r} is not a bundled robot ({bundled}){hint}")
+    folder = robot_folder(value, base_dir)
     if not (folder / "model.toml").is_file():
-        fail("robot", f"{value!r} is neither a bundled robot ({', '.join(robots.bundled_names())})"
-                      f" nor a folder written by robocosim robot derive (no {folder}/model.toml)")
+        fail("robot", f"{value!r}: no folder written by robocosim robot derive there (no "
+                      f"{folder}/model.toml); a bare name means a bundled robot ({bundled})")
     try:
         return robots.load(folder)
     except DescriptionError as exc:
@@ -167,7 +190,7 @@ def _law(table: dict, model, fail):
 
 
 def _initial(table: dict, model, spec, fail):
-    ctx = {"n": model.n, "p_d": model.n_ad, "p_k": model.n_ak}
+    ctx = {"n": model.n, "m": model.m, "p_d": model.n_ad, "p_k": model.n_ak}
     unknown(table, keys.INITIAL, fail, "initial.")
     read = {k.name: k for k in keys.INITIAL}
     q0 = np.asarray(read["q"].read(table, fail, "initial.", ctx))

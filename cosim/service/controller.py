@@ -20,8 +20,9 @@ from typing import Callable
 
 import numpy as np
 
-from controller._jit import compiled_for
-from cosim.master import cycle as cyc
+from controller.laws.base import sizes_of
+from cosim.master import native_loop
+from cosim.master import layout as record_layout
 from cosim.master.limits import task_error_limit
 from cosim.scenario import Scenario
 from robocosim.errors import ControllerError, ControllerStopped
@@ -33,14 +34,14 @@ Law = Callable[[np.ndarray, int], int]
 REFERENCE_ROWS = 512
 
 
-def layout_of(scenario: Scenario) -> cyc.Layout:
-    """The record layout of the scenario's runs (:func:`cosim.master.cycle.layout`)."""
-    return cyc.layout(scenario.model.n, scenario.theta0.size)
+def layout_of(scenario: Scenario) -> record_layout.Layout:
+    """The record layout of the scenario's runs (:func:`cosim.master.layout.layout`)."""
+    return record_layout.layout(sizes_of(scenario.model), scenario.theta0.size)
 
 
 def sizes(scenario: Scenario) -> tuple[int, int, int]:
     """(entries of y, entries of u, columns of a record row), from the record layout of the
-    scenario's model (y = [q, qd, x, xd]: 2 n joint values and 2 m task values)."""
+    scenario's model (y = [q, qd, x, xd]: 2 n joint values, then nx + m task values)."""
     lay = layout_of(scenario)
     return lay.r - lay.y, lay.theta - lay.u, lay.status + 1
 
@@ -49,15 +50,20 @@ def bind_law(scenario: Scenario, conv: np.ndarray, theta: np.ndarray, theta_next
              y: np.ndarray, u: np.ndarray, rec: np.ndarray) -> Law:
     """The law of ``scenario`` as ``law(rec, row) -> status`` over these buffers.
 
-    This is where the controller reaches the law, and the only place: today the master's
-    compiled cycle (:func:`cosim.master.cycle.cycle`, which calls
-    :func:`controller.laws.law_step`), compiled once for these argument types. It reads y
-    (scaled by ``conv``), t and r from row ``row`` of ``rec``, writes the rest of the row
-    and u, and advances ``theta`` on a successful step, exactly as in a run.
+    This is where the controller reaches the law, and the only place: the master's cycle in
+    C (:func:`cosim.master.native_loop.cycle_function`), or with ``ROBOCOSIM_KERNELS=numba``
+    its numba reference (:func:`cosim.master.cycle.cycle`), compiled once for these argument
+    types. It reads y (scaled by ``conv``), t and r from row ``row`` of ``rec``, writes the
+    rest of the row and u, and advances ``theta`` on a successful step, exactly as in a run.
     """
     params, h = scenario.params, scenario.step
-    step = compiled_for(cyc.cycle, params, conv, theta.copy(), theta_next.copy(), y.copy(),
-                        u.copy(), rec.copy(), 0, h)
+    step = native_loop.cycle_function(scenario, conv)
+    if step is None:
+        from controller._jit import compiled_for
+        from cosim.master import cycle as cyc
+
+        step = compiled_for(cyc.cycle, params, conv, theta.copy(), theta_next.copy(),
+                            y.copy(), u.copy(), rec.copy(), 0, h)
 
     def law(record: np.ndarray, row: int) -> int:
         return int(step(params, conv, theta, theta_next, y, u, record, row, h))
@@ -75,7 +81,7 @@ class Controller:
     Attributes
     ----------
     n_y, n_u : int
-        Sizes of y ([q (n), qd (n), x (m), xd (m)], SI) and of u (n).
+        Sizes of y ([q (n), qd (n), x (nx), xd (m)], SI) and of u (n).
     theta : ndarray
         The estimates [ahat_d, ahat_k] the next step starts from.
     steps : int
@@ -86,7 +92,7 @@ class Controller:
         self.scenario = scenario
         self.n_y, self.n_u, width = sizes(scenario)
         self.layout = layout_of(scenario)
-        self.n, self.m = scenario.model.n, (self.n_y - 2 * scenario.model.n) // 2
+        self.n, self.m = scenario.model.n, scenario.model.m
         self.theta = np.empty(scenario.theta0.size)
         self._next = np.empty_like(self.theta)
         self._y = np.zeros(self.n_y)
@@ -100,7 +106,7 @@ class Controller:
 
     def _conversions(self, max_task_error: float) -> np.ndarray:
         lim = self.scenario.data["limits"]
-        return cyc.conversions(np.ones(self.n_y), np.zeros(self.n_y), np.ones(self.n_u),
+        return record_layout.conversions(np.ones(self.n_y), np.zeros(self.n_y), np.ones(self.n_u),
                                np.zeros(self.n_u), max_task_error,
                                lim["max_joint_speed_rad_s"], lim["max_abs_command"])
 
@@ -157,7 +163,7 @@ class Controller:
         if status:
             self.stopped = ControllerStopped(
                 f"{self.scenario.name}: the law refused the step at t = {t:.6g} s "
-                f"({cyc.STATUS_NAMES.get(status, status)}); the command was not given, and "
+                f"({record_layout.STATUS_NAMES.get(status, status)}); the command was not given, and "
                 f"the controller steps no more until reset()", status=status, time=t)
             return status
         self.steps += 1
@@ -185,6 +191,6 @@ class Controller:
         return self._u
 
     def _set_limits(self, y: np.ndarray) -> None:
-        x0 = y[2 * self.n:2 * self.n + self.m]
+        x0 = y[2 * self.n:2 * self.n + self.scenario.model.m_pos]
         self.task_limit = task_error_limit(self.scenario, x0)
         self._conv[:] = self._conversions(self.task_limit[0])

@@ -23,7 +23,7 @@ from typing import Callable
 import numpy as np
 
 from cosim.master import RunResult
-from cosim.master import cycle as cyc
+from cosim.master import layout as cyc
 from cosim.master.pacing import Fifo
 from cosim.scenario import Scenario
 from cosim.scenario import keys as scenario_keys

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from cosim.master import budget
-from cosim.master.loop import BLOCK_ROWS, FLUSH_SECONDS, INCOMPLETE, columns
+from cosim.master.loop import BLOCK_ROWS, FLUSH_SECONDS, INCOMPLETE, columns, robot_manifest
 from cosim.master.metrics import MetricsAccumulator
 from cosim.master.pacing import Histogram
 from cosim.master.recorder import Recorder
@@ -42,8 +42,7 @@ def manifest(scenario: Scenario, cols: dict, service: dict) -> dict:
         "fmu": None,
         "law": {"name": scenario.law.name, "title": scenario.law.title,
                 "equations": scenario.law.equations, "command": scenario.law.command},
-        "robot": {"model": scenario.model.name, "ak_names": scenario.model.ak_names,
-                  "ad_names": scenario.model.ad_names},
+        "robot": robot_manifest(scenario.model),
         "true_parameters": None,
         "step_order": "served over UDP: y_k from the client's request, law step, u_k in the "
                       "reply; the client holds it over its step",
@@ -67,8 +66,7 @@ class Session:
         runfolder.write_json(self.folder / runfolder.MARKER, self.described)
         runfolder.write_json(self.folder / "metrics.json", INCOMPLETE)
         self.recorder = Recorder(self.folder / "timeseries", self.cols, BLOCK_ROWS)
-        self.acc = MetricsAccumulator(layout_of(scenario), scenario.model.n,
-                                      scenario.data["error_window"],
+        self.acc = MetricsAccumulator(layout_of(scenario), scenario.data["error_window"],
                                       scenario.law.command == "torque")
         self.seq_col = list(self.cols).index("seq")
         self.row = 0                 # rows of the block not yet written

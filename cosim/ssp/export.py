@@ -35,7 +35,8 @@ from cosim.ssp.check import FMI_TYPES
 from cosim.ssp.model import Component, Connection, Connector, Parameter, System, Unit
 from cosim.ssp.write import write_ssp
 from fmus.archive import publish
-from fmus.build import build_fmu, bundled_model_dir
+from fmus.build import build_fmu
+from fmus.bundled import bundled_model_dir
 from fmus.controller import ControllerSpec, build_controller
 from fmus.controller.table import measurement_names, reference_names
 from robocosim.errors import ScenarioError
@@ -53,17 +54,28 @@ class Exported:
     system: Path
 
 
-def initial_outputs(scenario: Scenario, a_k) -> dict[str, float]:
+def initial_outputs(scenario: Scenario, a_k, physical=None) -> dict[str, float]:
     """What the plant shows at t_0, by the controller's input names (SI): q = q_0,
-    qd = qd_0, x = f(q_0) and xd = J(q_0) qd_0 with the plant's kinematic parameters
-    ``a_k`` (the robot model's kernels, eqs. 1 and 2)."""
+    qd = qd_0, x = f(q_0) (then the tip's quaternion for a task with an orientation) and
+    xd = J(q_0) qd_0 with the plant's kinematic parameters ``a_k`` (the robot model's
+    kernels, eqs. 1 and 2); with the plant's ``physical`` parameters (a mapping by name), x
+    and xd from the plant's own sensor kernel, to the bit of its outputs."""
+    from controller.laws.base import sizes_of
+    from controller.native import NativeRobot, quaternion
+
     model = scenario.model
     q0, qd0 = np.asarray(scenario.q0, float), np.asarray(scenario.qd0, float)
-    a_k = np.asarray(a_k, float)
-    x0 = np.asarray(robots.fkine(model.token, q0, a_k), float)
-    xd0 = np.asarray(robots.jacobian(model.token, q0, a_k), float) @ qd0
+    if physical is not None:
+        robot = NativeRobot(model.data)
+        x0, xd0 = robot.sensor(robot.mu_values(model.physical_vector(physical)), q0, qd0)
+    else:
+        a_k = np.asarray(a_k, float)
+        x0 = np.asarray(robots.fkine(model.token, q0, a_k), float)
+        if model.orientation:     # the tip's quaternion follows the positions
+            x0 = np.concatenate([x0, quaternion(robots.orientation(model.token, q0))])
+        xd0 = np.asarray(robots.jacobian(model.token, q0, a_k), float) @ qd0
     values = [*q0, *qd0, *x0, *xd0]
-    return {name: float(v) for name, v in zip(measurement_names(model.n), values)}
+    return {name: float(v) for name, v in zip(measurement_names(sizes_of(model)), values)}
 
 
 def _plant_a_k(scenario: Scenario, setup) -> np.ndarray:
@@ -78,10 +90,14 @@ def controller_spec(scenario: Scenario, reference_inputs: bool = False,
                     setup=None) -> ControllerSpec:
     """The controller FMU of ``scenario`` (its reference as inputs if asked), its inputs
     starting at the plant's initial outputs (and r(t_0) for reference inputs)."""
-    starts = initial_outputs(scenario, _plant_a_k(scenario, setup))
+    known = setup is not None and setup.true_parameters is not None
+    starts = initial_outputs(scenario, _plant_a_k(scenario, setup),
+                             setup.true_parameters["physical"] if known else None)
     if reference_inputs:
         r0 = scenario.trajectory.sample(scenario.start_time)[0]
-        starts.update(zip(reference_names(scenario.model.n), map(float, r0)))
+        from controller.laws.base import sizes_of
+
+        starts.update(zip(reference_names(sizes_of(scenario.model)), map(float, r0)))
     return ControllerSpec(scenario.law, scenario.params, scenario.model, scenario.theta0,
                           None if reference_inputs else scenario.trajectory, scenario.step,
                           scenario.start_time, scenario.start_time + scenario.duration,

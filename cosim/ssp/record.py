@@ -14,9 +14,10 @@ from pathlib import Path
 import numpy as np
 
 from controller import laws, robots
+from controller.laws import Sizes
 from cosim.fmu import sha256_of
-from cosim.master import cycle
-from cosim.master.loop import INCOMPLETE
+from cosim.master import layout
+from cosim.master.loop import INCOMPLETE, robot_manifest
 from cosim.master.metrics import MetricsAccumulator
 from cosim.ssp.check import BoundSystem
 from cosim.ssp.roles import Roles
@@ -84,7 +85,7 @@ def _robot(bound: BoundSystem, roles: Roles | None, plant) -> tuple[dict, dict |
     if roles is None or bound.system.robot not in robots.bundled_names():
         return {}, None
     model = robots.get(bound.system.robot)
-    robot = {"model": model.name, "ak_names": model.ak_names, "ad_names": model.ad_names}
+    robot = robot_manifest(model)
     if plant is None:
         return robot, None
     given = bound.components[roles.columns["q1"].split(".")[0]].parameters
@@ -164,7 +165,9 @@ class Metrics:
             # a signal fed through a transformation is seen by the controller in SI
             self.scaled = [(2 + order.index(r), f, o) for r, (f, o) in roles.transforms.items()
                            if r in order]
-            self.acc = MetricsAccumulator(cycle.layout(n, len(theta)), n, tm.error_window,
+            # an exported system's task is the position of a square task (m = n)
+            sizes = Sizes(n=n, m=n, m_pos=n, orient=0)
+            self.acc = MetricsAccumulator(layout.layout(sizes, len(theta)), tm.error_window,
                                           roles.torque)
 
     def update(self, rows: np.ndarray) -> None:

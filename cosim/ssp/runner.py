@@ -17,7 +17,6 @@ from pathlib import Path
 
 import numpy as np
 
-from controller._jit import compiled_for, jit
 from cosim import fmu as fmu_access
 from cosim.fmu.component import SystemComponent
 from cosim.fmu.instance import REAL_TYPES, WARNING
@@ -75,13 +74,9 @@ def timing(bound: BoundSystem, step: float | None = None, stop_time: float | Non
     return Timing(system.start_time, h, steps, (float(window[0]), float(window[1])))
 
 
-@jit
 def all_finite(values) -> bool:
-    """Whether every entry is finite (compiled: a tenth of numpy's cost on a few values)."""
-    for v in values:
-        if not np.isfinite(v):
-            return False
-    return True
+    """Whether every entry is finite."""
+    return bool(np.isfinite(values).all())
 
 
 def _reals_first(bound: BoundSystem, action: Action) -> Action:
@@ -131,7 +126,7 @@ class _Plan:
 
     def bind(self, comps: dict[str, SystemComponent]) -> None:
         """Turn the steps into FMI calls on the open components."""
-        self.finite = compiled_for(all_finite, np.zeros(1))
+        self.finite = all_finite
         count = {name: {"set": 0, "get": 0} for name in comps}
         for kind, name, a, b in self._steps:
             comp, i = comps[name], count[name][kind]

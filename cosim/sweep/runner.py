@@ -243,7 +243,7 @@ def run_sweep(sweep: Sweep, out: str | Path, cluster: Cluster = Cluster(), *,
     Raises only for bad input before anything is written (an unusable ``out``, a bundled FMU
     that cannot be built, a cluster that cannot be reached or started).
     """
-    from fmus.build import ensure_bundled
+    from fmus.bundled import ensure_bundled
 
     folder = check_folder(out)
     known, tasks, versions = _plan(sweep, folder / "runs", after_run)

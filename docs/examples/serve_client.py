@@ -94,7 +94,7 @@ def main():
     args = p.parse_args()
     host, _, port = args.udp.rpartition(":")
     if args.fmu is None:
-        from fmus.build import ensure_bundled                  # robocosim's bundled plant
+        from fmus.bundled import ensure_bundled                  # robocosim's bundled plant
         args.fmu = str(ensure_bundled("2.0"))
     worst, misses, rtts = run((host, int(port)), args.fmu, args.steps, args.realtime,
                               args.budget)

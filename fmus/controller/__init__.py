@@ -1,10 +1,10 @@
-"""The adaptive laws as a Co-Simulation FMU in C, for any robot with a C library.
+"""The adaptive laws as a Co-Simulation FMU in C, for any derived robot.
 
-- ``c/``: the six laws, the joint references, Remark 4's projection, LU with partial
-  pivoting and the trajectories, in C, operation by operation as :mod:`controller.laws`;
-  ``model.c`` binds them to the shared FMI glue as a sampled system (``DISCRETE_STEP``).
-- :mod:`fmus.controller.robot_library`: which robot C library it links (the one generated
-  from the robot's description).
+- robocosim's C laws and robot kernels (``controller/native/c``), the very sources its
+  master runs, compiled with the robot's tables printed as C (:mod:`fmus.generate.
+  robot_data`);
+- ``c/``: ``model.c``, which binds a law to the shared FMI glue as a sampled system
+  (``DISCRETE_STEP``), the trajectories and the parameter checks;
 - :mod:`fmus.controller.table`: the variable table from a law's parameters.
 - :mod:`fmus.controller.folder`: the model folder generated per export.
 - :func:`build_controller`: that folder compiled into ``<out_dir>/controller.fmu``.

@@ -4,9 +4,12 @@ folder of a test's own for extraction folders (``tmp``).
 
 Models without their own variables.toml (Planar2RME, ErrorAt1s, CrashAt05s, StatefulArm,
 SleepAt05s, SpinAt05s, StallThenCrash, SlowStepAt05s) are the bundled plant with another
-config.h or model.c; they get fmus/Planar2R/variables.toml copied beside them here, in a temporary
-folder. Their C sources reach the plant's own files through the build's ``-I fmus/common``
-(``#include "../Planar2R/model.c"``).
+config.h or model.c; they get the bundled plant's generated variables.toml copied beside them here, in
+a temporary folder that also holds the generated Planar2R model folder, whose equations
+their C sources include (``#include "../Planar2R/model.c"``), and copies of the arm's tables
+and kernels (compiled beside them).
+VendorArm embeds the bundled arm and gets ``arm_indices.h``: where its payload's physical
+parameters are in the arm's ``physical`` array.
 """
 
 from __future__ import annotations
@@ -18,7 +21,10 @@ from pathlib import Path
 
 import pytest
 
-from fmus.build import PACKAGE_DIR, build_fmu
+from fmus.build import build_fmu
+from fmus.bundled import bundled_model_dir
+from fmus.generate import KERNEL_FILES
+from fmus.variables import load_model
 from tests.cosim.fmu import hostile
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"
@@ -33,14 +39,31 @@ MODELS = {"VendorArm": "3.0", "Planar2RME": "2.0", "ErrorAt1s": "2.0", "CrashAt0
 def test_fmus(tmp_path_factory) -> dict[str, Path]:
     """Model name -> its FMU, built for this session."""
     sources, out = tmp_path_factory.mktemp("test-models"), tmp_path_factory.mktemp("test-fmus")
+    bundled = bundled_model_dir("Planar2R")
+    shutil.copytree(bundled, sources / "Planar2R")
     fmus = {}
     for name, version in MODELS.items():
         folder = sources / name
         shutil.copytree(MODELS_DIR / name, folder)
         if not (folder / "variables.toml").exists():
-            shutil.copy(PACKAGE_DIR / "Planar2R" / "variables.toml", folder)
+            shutil.copy(bundled / "variables.toml", folder)
+        if name != "Gain":  # the arm's tables and kernels, compiled beside the model
+            for part in ("robot_data.c", "robot_data.h", *KERNEL_FILES):
+                shutil.copy(bundled / part, folder)
+        if name == "VendorArm":
+            (folder / "arm_indices.h").write_text(_arm_indices(bundled))
         fmus[name] = build_fmu(folder, out, version)
     return fmus
+
+
+def _arm_indices(bundled: Path) -> str:
+    """``#define ARM_TOOL_MASS k`` ...: the payload's entries of the arm's physical array."""
+    table = load_model(bundled)
+    lines = ["/* Written by tests/cosim/conftest.py: where the payload's parameters are. */"]
+    for name in ("tool_mass", "tool_length", "tool_com", "tool_inertia", "tool_iyy"):
+        field = table.variable(name).designator           # physical[k]
+        lines.append(f"#define ARM_{name.upper()} {field[len('physical['):-1]}")
+    return "\n".join(lines) + "\n"
 
 
 def _rewrite(source: Path, target: Path, members: dict[str, bytes | None]) -> Path:

@@ -144,7 +144,7 @@ def step_cost(path: Path, version: str, unzipdir: Path, n: int = 20000) -> dict[
 
 
 def main(argv: list[str] | None = None) -> int:
-    from fmus.build import build_bundled
+    from fmus.bundled import build_bundled
 
     parser = argparse.ArgumentParser(prog="python -m tests.fmus.measure_plant",
                                      description=__doc__)

@@ -13,33 +13,41 @@ from fmpy.validation import validate_fmu
 
 from cosim.cli import main
 from fmus import build
-from fmus.build import build_fmu, ensure_bundled
+from fmus.build import build_fmu
+from fmus.bundled import bundled_model_dir, ensure_bundled
 from robocosim.errors import BuildError
 
 DECAY = Path(__file__).parent / "models" / "Decay"
 
 
+@pytest.fixture(scope="module")
+def planar2r():
+    """The bundled plant's generated model folder (made before any test hides the
+    compiler)."""
+    return bundled_model_dir("Planar2R")
+
+
 @pytest.fixture
-def no_compiler(monkeypatch, tmp_path):
+def no_compiler(planar2r, monkeypatch, tmp_path):
     monkeypatch.delenv("CC", raising=False)
     monkeypatch.setenv("PATH", str(tmp_path / "empty-bin"))
 
 
-def test_missing_compiler_says_what_to_install(no_compiler, tmp_path):
+def test_missing_compiler_says_what_to_install(planar2r, no_compiler, tmp_path):
     with pytest.raises(BuildError, match=r"no C compiler found \(looked for \$CC, cc, gcc\): "
                                          r"install gcc, e.g. `apt-get install gcc`"):
-        build_fmu(build.PACKAGE_DIR / "Planar2R", tmp_path, "2.0")
+        build_fmu(planar2r, tmp_path, "2.0")
 
 
-def test_missing_cc_from_the_environment_is_named(monkeypatch, tmp_path):
+def test_missing_cc_from_the_environment_is_named(planar2r, monkeypatch, tmp_path):
     monkeypatch.setenv("CC", "no-such-compiler-xyz")
     with pytest.raises(BuildError, match=r"\$CC='no-such-compiler-xyz' was not found"):
-        build_fmu(build.PACKAGE_DIR / "Planar2R", tmp_path, "3.0")
+        build_fmu(planar2r, tmp_path, "3.0")
 
 
-def test_compiler_error_is_reported_with_the_compilers_message(tmp_path):
+def test_compiler_error_is_reported_with_the_compilers_message(planar2r, tmp_path):
     model = tmp_path / "Broken"
-    shutil.copytree(build.PACKAGE_DIR / "Planar2R", model)
+    shutil.copytree(planar2r, model)
     with open(model / "model.c", "a") as f:
         f.write("\nstatic int unused_and_wrong = undeclared_name;\n")
     with pytest.raises(BuildError, match="(?s)failed.*undeclared_name"):
@@ -47,9 +55,9 @@ def test_compiler_error_is_reported_with_the_compilers_message(tmp_path):
     assert not (tmp_path / "out" / "Planar2R.fmu").exists()
 
 
-def test_malformed_variable_table_names_file_and_entry(tmp_path):
+def test_malformed_variable_table_names_file_and_entry(planar2r, tmp_path):
     model = tmp_path / "Bad"
-    shutil.copytree(build.PACKAGE_DIR / "Planar2R", model)
+    shutil.copytree(planar2r, model)
     toml = model / "variables.toml"
     toml.write_text(toml.read_text().replace('causality = "output"', 'causality = "outptu"', 1))
     with pytest.raises(BuildError, match=r"variables.toml: variable 5 \(q1\): causality "):

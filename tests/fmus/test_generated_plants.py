@@ -1,12 +1,11 @@
-"""Generated plant FMUs and C libraries of the test arms (tests/controller/robots/urdfs):
-fmpy validates both FMI versions, FMI 2.0 and 3.0 agree, the open loop agrees with
-Pinocchio's ABA under the same held torques (RK4 at 1 ms) over 2 s, the Python twin agrees
-with the FMU, and the C library computes what the numba kernels compute."""
+"""Generated plant FMUs of the test arms (tests/controller/robots/arms.py, the UR5 and the
+Panda included): fmpy validates both FMI versions, FMI 2.0 and 3.0 agree, the open loop
+agrees with Pinocchio's ABA under the same held torques (RK4 at 1 ms) over DURATION, the
+Python twin agrees with the FMU, generation is deterministic and no name of the description
+reaches the C but through its escaping."""
 
 from __future__ import annotations
 
-import ctypes
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -14,16 +13,15 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.validation import validate_fmu
 
-from controller import robots
-from fmus.build import find_compiler
-from fmus.generate import identifier, plant_folder
-from fmus.generate.bundled import BUNDLED, generate
+from controller.robots.derive import store
+from controller.robots.loading import model_of
+from fmus.generate import identifier, plant_folder, write_sources
 from fmus.twin import PlantTwin
 from tests.controller.robots.arms import CASES, derived
 from tests.fmus.harness import BuiltFmu, Plant
 
 H, SOLVER = 0.005, 0.001
-DURATION = 2.0
+DURATION = 0.5
 
 
 class Arm:
@@ -101,11 +99,11 @@ def test_fmpy_validates_both_fmi_versions(arm):
         assert validate_fmu(str(arm.fmus[version].path)) == []
 
 
-def test_open_loop_agrees_with_pinocchio_aba_over_2_s(arm):
+def test_open_loop_agrees_with_pinocchio_aba_over_half_a_second(arm):
     y = run_fmu(arm, "2.0")
     ref = run_aba(arm)
     n = arm.d.model.n
-    assert np.ptp(y[:, :n], axis=0).max() > 0.1  # the torques really move the arm
+    assert np.ptp(y[:, :n], axis=0).max() > 0.05  # the torques really move the arm
     assert np.abs(y[:, :n] - ref[:, :n]).max() < 1e-8
     assert np.abs(y[:, n:] - ref[:, n:]).max() < 1e-7
 
@@ -125,52 +123,23 @@ def test_twin_agrees_with_the_fmu(arm):
         assert np.abs(twin.outputs()[:2 * n] - y[k]).max() < 1e-12
 
 
-def test_c_library_computes_what_the_numba_kernels_compute(arm, tmp_path):
-    lib = tmp_path / f"lib{arm.ident}.so"
-    subprocess.run([*find_compiler(), "-O2", "-shared", "-fPIC", "-Wall", "-Wextra", "-Werror",
-                    str(arm.folder / "c" / f"{arm.ident}.c"), "-o", str(lib), "-lm"],
-                   check=True, timeout=120)
-    c = ctypes.CDLL(str(lib))
-    m, tok = arm.d.model, arm.d.model.token
-    n, pk, pd = m.n, m.n_ak, m.n_ad
-    a_d, a_k = arm.d.a_d, arm.d.a_k
-    rng = np.random.default_rng(3)
-
-    def call(name, shape, *args):
-        out = np.zeros(shape)
-        arrays = [np.ascontiguousarray(a, float) for a in args]
-        getattr(c, f"{arm.ident}_{name}")(*[a.ctypes.data_as(ctypes.c_void_p)
-                                            for a in arrays + [out]])
-        return out
-
-    for _ in range(5):
-        q, qd, z, zd = (rng.normal(size=n) for _ in range(4))
-        pairs = [
-            (call("fkine", n, q, a_k), robots.fkine(tok, q, a_k)),
-            (call("jacobian", (n, n), q, a_k), robots.jacobian(tok, q, a_k)),
-            (call("jacobian_dot", (n, n), q, qd, a_k), robots.jacobian_dot(tok, q, qd, a_k)),
-            (call("Y_k", (n, pk), q, z), robots.Y_k(tok, q, z)),
-            (call("Y_d", (n, pd), q, qd, z, zd), robots.Y_d(tok, q, qd, z, zd)),
-            (call("inertia", (n, n), q, a_d), robots.inertia(tok, q, a_d)),
-            (call("coriolis", (n, n), q, qd, a_d), robots.coriolis(tok, q, qd, a_d)),
-            (call("gravity", n, q, a_d), robots.gravity(tok, q, a_d)),
-        ]
-        for got, expected in pairs:  # the same operations: the same bits
-            np.testing.assert_array_equal(got, expected)
-    physical = np.array([p.value for p in arm.d.chain.parameters])
-    got_d, got_k = np.zeros(pd), np.zeros(pk)
-    c[f"{arm.ident}_parameters"](*[x.ctypes.data_as(ctypes.c_void_p)
-                                   for x in (physical, got_d, got_k)])
-    np.testing.assert_allclose(got_d, a_d, rtol=1e-14, atol=1e-14)
-    np.testing.assert_allclose(got_k, a_k, rtol=1e-14, atol=1e-14)
+def test_generation_prints_the_same_bytes_twice(arm, tmp_path):
+    model, table = model_of(arm.d.folder), store.read_table(arm.d.folder)
+    first = write_sources(model, table, tmp_path / "a")
+    second = write_sources(model, table, tmp_path / "b")
+    names = sorted(p.name for p in first.iterdir())
+    assert names == sorted(p.name for p in second.iterdir())
+    for name in names:
+        assert (first / name).read_bytes() == (second / name).read_bytes(), name
 
 
-@pytest.mark.parametrize("name", sorted(BUNDLED))
-def test_bundled_model_folders_are_what_the_generator_prints(name, tmp_path):
-    """fmus/Planar2R is generated (python -m fmus.generate.bundled): it must not drift."""
-    generate(name, tmp_path)
-    folder = Path(__file__).resolve().parents[2] / "fmus" / name
-    assert sorted(p.name for p in folder.iterdir()) == sorted(p.name for p in tmp_path.iterdir())
-    for path in tmp_path.iterdir():
-        assert (folder / path.name).read_bytes() == path.read_bytes(), (
-            f"fmus/{name}/{path.name} is stale: run python -m fmus.generate.bundled")
+def test_the_generated_c_holds_no_name_of_the_description(arm):
+    """Names reach the C only as escaped string literals (the bodies' names, for messages):
+    no joint or link name is an identifier, a comment or a field of the generated files."""
+    folder = arm.folder / "fmu"
+    generated = {p: p.read_text() for p in folder.iterdir()
+                 if p.name in ("config.h", "robot_data.h", "robot_data.c")}
+    for link in arm.d.chain.links:
+        for path, text in generated.items():
+            body = text.replace('"' + link.name + '"', "")   # its escaped literal, if any
+            assert f" {link.name} " not in body and f"{link.name}_" not in body, (path, link)

@@ -15,7 +15,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from fmus import build
+from fmus import build, bundled
 from fmus.build import build_fmu
 from fmus.documentation import index_html, markdown_html
 from robocosim.errors import BuildError
@@ -129,7 +129,7 @@ def test_step_size_declarations_say_what_the_fmu_does(version, bundled_fmus, con
     if version == "3.0":
         assert float(plant.fixedInternalStepSize) == 0.001                 # solver_step
         assert float(ctrl.coSimulation.fixedInternalStepSize) == 0.005     # sample_period
-        slower = build_fmu(build.bundled_model_dir(), tmp_path, "3.0",
+        slower = build_fmu(bundled.bundled_model_dir(), tmp_path, "3.0",
                            start_values={"solver_step": 0.0025})
         assert float(read_model_description(str(slower)).coSimulation
                      .fixedInternalStepSize) == 0.0025

@@ -4,44 +4,47 @@ dependencies, C fields inside arrays, start values given to a build."""
 from __future__ import annotations
 
 import shutil
+import tomllib
 
 import pytest
 from fmpy import read_model_description
 
-from fmus import build
+from fmus import build, bundled
 from fmus.build import build_fmu
 from fmus.variables import load_model
 from robocosim.errors import BuildError
+from robocosim.tomlio import dumps_toml
 
-PLANT = build.PACKAGE_DIR / "Planar2R"
+PLANT = bundled.bundled_model_dir("Planar2R")
 
 
-def copy_with(tmp_path, old: str, new: str):
+def copy_with(tmp_path, name: str, **changes):
+    """The bundled plant's folder with the variable called `name` changed by `changes`."""
     model = tmp_path / "Model"
     shutil.copytree(PLANT, model)
     toml = model / "variables.toml"
-    text = toml.read_text()
-    assert old in text
-    toml.write_text(text.replace(old, new, 1))
+    table = tomllib.loads(toml.read_text())
+    [variable] = [v for v in table["variable"] if v["name"] == name]
+    variable.update(changes)
+    toml.write_text(dumps_toml(table))
     return model
 
 
 def test_a_dependency_on_a_parameter_is_refused(tmp_path):
-    model = copy_with(tmp_path, 'depends_on = ["q1", "q2"]', 'depends_on = ["q1", "l1"]')
+    model = copy_with(tmp_path, "x1", depends_on=["q1", "l1"])
     with pytest.raises(BuildError, match=r"variable 9 \(x1\): depends_on 'l1': expected an "
                                          r"input or a continuous state of the table"):
         load_model(model)
 
 
 def test_depends_on_is_for_outputs_only(tmp_path):
-    model = copy_with(tmp_path, 'name = "l1"\ncausality = "parameter"\n',
-                      'name = "l1"\ncausality = "parameter"\ndepends_on = []\n')
+    model = copy_with(tmp_path, "l1", depends_on=[])
     with pytest.raises(BuildError, match=r"\(l1\): depends_on is for outputs only"):
         load_model(model)
 
 
 def test_a_c_field_must_be_a_member_designator(tmp_path):
-    model = copy_with(tmp_path, 'name = "l1"\n', 'name = "l1"\nc_field = "a[1"\n')
+    model = copy_with(tmp_path, "l1", c_field="a[1")
     with pytest.raises(BuildError, match=r"c_field 'a\[1': expected a C member designator"):
         load_model(model)
 

@@ -1,4 +1,4 @@
-"""Deriving a robot model from its description (paper Sec. II) and printing its kernels."""
+"""Deriving a robot model from its description (paper Sec. II): structure and base sets."""
 
 from controller.robots.derive.derivation import derive
 from controller.robots.derive.model import DerivedModel, Entry

@@ -1,10 +1,12 @@
 """Derived models cached by content.
 
-The digest of a chain covers its resolved form (every option and parameter, without the
-file it came from), the sources of the reader and of the derivation, and the SymPy version:
-the same content is derived once. Folders live in ``$ROBOCOSIM_CACHE_DIR/robots/<digest>``
-(default ``~/.cache/robocosim/robots``, or under ``$XDG_CACHE_HOME``); a folder is written
-under a temporary name and renamed when complete, so a reader never sees half of one.
+The key of a chain covers its resolved form (every option and parameter, without the file
+it came from), the sources of the reader and of the derivation, and the numpy version: the
+same content is derived once. Entries live in ``<cache root>/robots/<key>``
+(:func:`robocosim.cachedir.cache_root`); an entry is written under a temporary name and
+renamed when complete, so a reader never sees half of one. Each entry holds ``checksum``,
+the SHA-256 of its key and files: an entry whose files do not match it (edited, truncated,
+or left by a killed process) is derived again, never trusted.
 """
 
 from __future__ import annotations
@@ -15,29 +17,23 @@ import shutil
 import tempfile
 from pathlib import Path
 
-import sympy as sp
+import numpy as np
 import tomli_w
 
 from controller.robots.derive import store
 from controller.robots.derive.derivation import derive
 from controller.robots.description import Chain, as_table
+from robocosim.cachedir import cache_root, sweep_orphans, temporary_prefix
 
-CACHE_VARIABLE = "ROBOCOSIM_CACHE_DIR"
 _ROBOTS = Path(__file__).resolve().parent.parent
 SOURCES = tuple(sorted([*(_ROBOTS / "description").glob("*.py"),
-                        *(_ROBOTS / "derive").glob("*.py")]))
-
-
-def cache_root() -> Path:
-    """``$ROBOCOSIM_CACHE_DIR`` or ``~/.cache/robocosim`` (``$XDG_CACHE_HOME`` honoured)."""
-    if os.environ.get(CACHE_VARIABLE):
-        return Path(os.environ[CACHE_VARIABLE])
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "robocosim"
+                        *(_ROBOTS / "derive").glob("*.py"), _ROBOTS / "data.py",
+                        _ROBOTS / "physical.py", *(_ROBOTS / "kernels").glob("*.py")]))
+CHECKSUM = "checksum"
 
 
 def sources_digest(paths=SOURCES) -> hashlib.sha256:
-    digest = hashlib.sha256(f"sympy {sp.__version__}\n".encode())
+    digest = hashlib.sha256(f"numpy {np.__version__}\n".encode())
     for path in paths:
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     return digest
@@ -50,20 +46,44 @@ def digest(chain: Chain) -> str:
     return h.hexdigest()[:16]
 
 
+def _checksum(key: str, folder: Path) -> str | None:
+    h = hashlib.sha256(key.encode() + b"\0")
+    for name in store.FILES:
+        try:
+            h.update(name.encode() + b"\0" + (folder / name).read_bytes() + b"\0")
+        except OSError:
+            return None
+    return h.hexdigest()
+
+
+def valid(key: str, folder: Path) -> bool:
+    """Whether ``folder`` is a complete, unaltered entry for ``key``."""
+    try:
+        recorded = (folder / CHECKSUM).read_text(encoding="ascii").strip()
+    except (OSError, UnicodeDecodeError):
+        return False
+    return recorded == _checksum(key, folder)
+
+
 def derived_folder(chain: Chain) -> Path:
-    """The cache folder of ``chain``'s derived model, derived first if it is missing."""
+    """The cache folder of ``chain``'s derived model, derived first if it is missing or
+    does not match its checksum."""
     key = digest(chain)
     folder = cache_root() / "robots" / key
-    if all((folder / name).is_file() for name in store.FILES):
+    if valid(key, folder):
         return folder
     folder.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{key}.", dir=folder.parent))
+    sweep_orphans(folder.parent)
+    tmp = Path(tempfile.mkdtemp(prefix=temporary_prefix(key), dir=folder.parent))
     try:
         store.write(derive(chain), key, tmp)
+        (tmp / CHECKSUM).write_text(_checksum(key, tmp) + "\n", encoding="ascii")
+        if folder.exists() and not valid(key, folder):
+            shutil.rmtree(folder, ignore_errors=True)
         try:
             os.replace(tmp, folder)
-        except OSError:  # another process finished first: keep its folder
-            if not all((folder / name).is_file() for name in store.FILES):
+        except OSError:  # another process finished first: keep its folder if it is good
+            if not valid(key, folder):
                 raise
     finally:
         if tmp.exists():

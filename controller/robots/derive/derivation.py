@@ -1,15 +1,23 @@
-"""From a chain to its derived model: kinematics, Lagrangian, linear extraction, base sets.
+"""From a chain to its derived model: structure, base sets, parameter map, named bases.
 
-1. x = f(q) is linear in the kinematic parameters mu_k (:mod:`.kinematics`): x = Y_x(q) mu_k.
-   Its minimal set a_k = K_k mu_k comes from Y_x at random q (:mod:`.minimal`). A column of
-   Y_x that is constant over q (a base offset) stays in a_k, so that f is the whole forward
-   kinematics; its column of Y_k is zero, so a velocity-driven law never adapts it.
-2. M and g from the Lagrangian (:mod:`.dynamics`) are split by monomial of the physical
-   parameters into raw parameters mu_d with parameter-free parts; the base set
-   a_d = K_d mu_d comes from the parts (M's upper triangle and g) at random q: a dependence
-   among the columns of Y_d holds iff it holds among their M and g parts, since C is linear
-   in M.
-3. A basis named by the description replaces a derived one through b = T a (:mod:`.basis`).
+1. The structure (:mod:`.structure`): frames, slots and bodies as numbers.
+2. The kinematic base set: the tip's position is linear in mu[1..L] with columns
+   P_tip[j](q); :func:`~.identify.base_columns` over random q picks a_k. A column that is
+   constant over q (a base offset) stays in a_k, so that f is the whole forward kinematics;
+   its column of Y_k is zero, so a law never adapts it.
+3. The dynamic base set: the raw monomials of :mod:`.identify`, their regressor columns
+   evaluated at random (q, qd, z, zd), the same selection.
+4. A basis named by the description replaces a derived one through b = T a: T is fitted at
+   random physical values (each a true value times U(0.5, 2)), its entries snapped like K;
+   each entry must be a combination of the derived ones (relative residual below
+   RESIDUAL_TOLERANCE) and T invertible (condition number below CONDITION_LIMIT). The
+   regressor in the named basis is Y T^-1, since Y a = (Y T^-1) (T a).
+5. The task must not be singular everywhere: J(q, a_k) must have full row rank at some of
+   the sampled q.
+
+The kernels evaluate the columns (:mod:`controller.native` when the C library can be
+built, else the numba reference), so a derivation is numbers all the way: a 7-joint arm in
+about a second.
 """
 
 from __future__ import annotations
@@ -17,134 +25,159 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import sympy as sp
 
-from controller.robots.derive import basis, dynamics, kinematics, minimal
-from controller.robots.derive.frames import Coordinates
+from controller.robots.data import make
+from controller.robots.derive import expressions, identify, structure as structures
+from controller.robots.derive.evaluate import (
+    regressor_rows, singular_values, still_joints, tip_columns,
+)
 from controller.robots.derive.model import DerivedModel, Entry
 from controller.robots.description import Chain, fail
+from controller.robots.physical import ParameterMap
 
-#: Seeds of the random states (fixed: the same description gives the same model).
-SEED_KINEMATICS, SEED_DYNAMICS, SEED_BASIS = 11, 12, 13
+RESIDUAL_TOLERANCE = 1e-9
+CONDITION_LIMIT = 1e10
+SEED_BASIS = 13
 NAME_LENGTH = 32
+#: J(q, a_k) counts as rank-deficient when sigma_min / sigma_max is below this at every q.
+SINGULAR_TASK = 1e-9
 
 
 def derive(chain: Chain) -> DerivedModel:
     """The derived model of ``chain`` (see the module docstring)."""
-    kinds = ["prismatic" if chain.joint(j).type == "prismatic" else "revolute"
-             for j in chain.active]
-    coords = Coordinates(kinds)
-    joints = kinematics.local_joints(chain, coords)
-    poses = kinematics.world_poses(chain, coords, joints)
-    X_raw, mu_k = _kinematic_columns(chain, coords, poses)
-    B_k, K_k = _reduce(coords, kinds, X_raw, SEED_KINEMATICS)
-    a_k_expr = minimal.combine(K_k, mu_k)
-    X = [X_raw[b] for b in B_k]
-    parts, mu_d, physical_of = _dynamic_parts(chain, coords, joints, poses)
-    B_d, K_d = _reduce(coords, kinds, [_flatten(*parts[mu]) for mu in mu_d], SEED_DYNAMICS)
-    a_d_expr = [sp.expand(e.subs(physical_of)) for e in minimal.combine(K_d, mu_d)]
-    M = [parts[mu_d[b]][0] for b in B_d]
-    G = [parts[mu_d[b]][1] for b in B_d]
-    values = chain.values
-    a_k = _entries(a_k_expr, values, "a_k")
-    a_d = _entries(a_d_expr, values, "a_d")
-    named = "derived"
-    if chain.basis.a_k:
-        a_k, X = _named(chain, "a_k", chain.basis.a_k, a_k, X, coords, values)
-        named = "named"
-    if chain.basis.a_d:
-        a_d, (M, G) = _named(chain, "a_d", chain.basis.a_d, a_d, (M, G), coords, values)
-        named = "named"
-    return DerivedModel(chain, coords, tuple(a_k), tuple(a_d), tuple(tuple(x) for x in X),
-                        tuple(M), tuple(G), named, (len(mu_k), len(mu_d)))
+    s = structures.build(chain)
+    values = np.array([chain.parameter(name).value for name in s.physical])
+    B_k, K_k = _kinematic_base(chain, s)
+    raw = identify.raw_columns(s, values)
+    B_d, K_d = _dynamic_base(chain, s, raw)
+    rows = np.array([c.row for c in raw], np.int64).reshape(-1, 5)
+    derived_map = ParameterMap(rows, K_k, K_d)
+    T_k = T_d = None
+    if chain.basis.a_k or chain.basis.a_d:
+        derived = derived_map(s, values)
+        samples = identify.random_values(s, values, 3 * (len(B_k) + len(B_d)) + 5,
+                                         SEED_BASIS)
+        at = [derived_map(s, v) for v in samples]
+        if chain.basis.a_k:
+            T_k = _named(chain, "a_k", chain.basis.a_k, s, samples, [a[1] for a in at],
+                         _names(K_k, list(s.lengths), "a_k"), derived[1])
+        if chain.basis.a_d:
+            T_d = _named(chain, "a_d", chain.basis.a_d, s, samples, [a[0] for a in at],
+                         _names(K_d, [c.name for c in raw], "a_d"), derived[0])
+    pmap = ParameterMap(rows, K_k, K_d, T_k, T_d)
+    a_d, a_k = pmap(s, values)
+    data = make(s, [b + 1 for b in B_k], [raw[b].row for b in B_d],
+                None if T_k is None else np.linalg.inv(T_k),
+                None if T_d is None else np.linalg.inv(T_d))
+    _check_task(chain, s, data, a_k)
+    k_entries = _entries(K_k, list(s.lengths), a_k, "a_k", chain.basis.a_k)
+    d_entries = _entries(K_d, [c.name for c in raw], a_d, "a_d", chain.basis.a_d)
+    return DerivedModel(chain, s, data, k_entries, d_entries, tuple(raw), pmap)
 
 
-def _kinematic_columns(chain: Chain, coords: Coordinates, poses):
-    x = kinematics.task_point(chain, poses)
-    mu = kinematics.kinematic_symbols(chain)
-    if not mu:
-        fail(chain.source, f"tip {chain.tip}", "is at the base origin for every q (no "
-                                               "translation on its path); expected a chain "
-                                               "that moves the tip")
-    columns = [[coords.reduce(sp.diff(xi, m)) for xi in x] for m in mu]
-    return columns, mu
+def _kinematic_base(chain: Chain, s):
+    count = math.ceil(3 * max(s.L, 1) / len(s.task_rows)) + 10
+    W = tip_columns(make(s, [], []), identify.sample_states(s, count,
+                                                            identify.SEED_KINEMATICS))
+    B, K = identify.base_columns(W)
+    if not B:
+        fail(chain.source, f"tip {chain.tip}", "does not move with q in the task's position "
+                                               "components (no translation on its path); "
+                                               "expected a chain that moves the tip")
+    return B, K
 
 
-def _dynamic_parts(chain: Chain, coords: Coordinates, joints, poses):
-    jac = kinematics.body_jacobians(chain, coords, joints)
-    bodies = dynamics.bodies(chain, set(jac))
-    n = coords.n
-    M, V = sp.zeros(n, n), sp.Integer(0)
-    physical_of = {}
-    for body in bodies:
-        Jv, Jw = jac[body.link]
-        M += dynamics.inertia_matrix(coords, body, Jv, Jw)
-        V += dynamics.potential_energy(chain, body, *poses[body.link])
-        physical_of.update(body.physical)
-    body_symbols = [s for b in bodies for s in b.symbols.values()]
-    lengths = [sp.Symbol(p.name) for p in chain.parameters if p.kind in ("length", "scale")]
-    parts = dynamics.raw_terms(coords, M, coords.reduce(V), body_symbols + lengths)
-    if not parts:
+def _dynamic_base(chain: Chain, s, raw):
+    if not raw:
         fail(chain.source, "links", "no moving link has mass; expected inertials")
-    mu = list(parts)
-    return parts, mu, physical_of
+    count = math.ceil(3 * len(raw) / s.n) + 10
+    data = make(s, [], [c.row for c in raw])
+    W = regressor_rows(data, identify.sample_states(s, count, identify.SEED_DYNAMICS))
+    B, K = identify.base_columns(W)
+    if not B:
+        fail(chain.source, "links", "the moving links' masses do not enter the dynamics; "
+                                    "expected inertials that the joints move")
+    return B, K
 
 
-def _flatten(Mpart: sp.Matrix, Gpart: sp.Matrix) -> list[sp.Expr]:
-    n = Mpart.shape[0]
-    return [Mpart[i, j] for i in range(n) for j in range(i, n)] + list(Gpart)
+def _names(K, raw_names, prefix) -> list[str]:
+    return [e.name for e in _entries(K, raw_names, np.zeros(K.shape[0]), prefix, ())]
 
 
-def _reduce(coords: Coordinates, kinds, columns: list[list[sp.Expr]], seed: int):
-    """(B, exact K) of raw columns, each a list of functions of q."""
-    rows_per_sample = len(columns[0])
-    count = math.ceil(3 * len(columns) / rows_per_sample) + 10
-    q = minimal.sample_states(coords.n, count, kinds, seed)
-    symbols = coords.symbols
-    f = sp.lambdify(symbols, [e for col in columns for e in col], "numpy")
-    args = []
-    for c in coords.items:
-        i = c.index
-        args += [q[:, i]] if c.p is not None else [np.cos(q[:, i]), np.sin(q[:, i])]
-    values = [np.broadcast_to(np.asarray(v, float), (count,)) for v in f(*args)]
-    W = np.array(values).reshape(len(columns), rows_per_sample, count)
-    W = W.transpose(2, 1, 0).reshape(count * rows_per_sample, len(columns))
-    B, K = minimal.base_columns(W)
-    return B, minimal.exact_coefficients(W, B, K)
+def _expression(row, raw_names) -> str:
+    terms = []
+    for k in np.flatnonzero(row):
+        c = float(row[k])
+        coefficient = "" if c == 1.0 else "-" if c == -1.0 else f"{c:.17g}*"
+        terms.append(f"{coefficient}{raw_names[k]}")
+    return " + ".join(terms).replace("+ -", "- ") or "0"
 
 
-def _name_of(expr: sp.Expr, index: int, prefix: str) -> str:
-    text = sp.sstr(expr)
-    return text if len(text) <= NAME_LENGTH else f"{prefix}{index + 1}"
+def _entries(K, raw_names, values, prefix, named) -> tuple[Entry, ...]:
+    if named:
+        return tuple(Entry(name, text, float(v)) for (name, text), v in zip(named, values))
+    out = []
+    for b, row in enumerate(K):
+        text = _expression(row, raw_names)
+        name = text if len(text) <= NAME_LENGTH else f"{prefix}{b + 1}"
+        out.append(Entry(name, text, float(values[b])))
+    return tuple(out)
 
 
-def _entries(exprs, values, prefix: str) -> list[Entry]:
-    subs = {sp.Symbol(k): v for k, v in values.items()}
-    return [Entry(_name_of(e, i, prefix), e, float(e.subs(subs).evalf(17)))
-            for i, e in enumerate(exprs)]
+def _named(chain: Chain, part: str, entries, s, samples, derived_at, derived_names,
+           derived_true) -> np.ndarray:
+    """T with b = T a for the named ``entries`` (module docstring, step 4)."""
+    where = f"basis.{part}"
+    p = len(derived_true)
+    if len(entries) != p:
+        fail(chain.source, where, f"{len(entries)} entries; expected {p}, as many as the "
+                                  "derived basis has")
+    names = list(s.physical) + [n for n in derived_names if n.isidentifier()]
+    parsed = []
+    for name, text in entries:
+        try:
+            parsed.append(expressions.parse(text, names))
+        except expressions.ExpressionError as exc:
+            fail(chain.source, f"{where}.{name}", str(exc))
+    A = np.array(derived_at)
+    Bv = np.empty((len(samples), p))
+    for k, (v, a) in enumerate(zip(samples, derived_at)):
+        env = dict(zip(s.physical, v))
+        env.update({n: x for n, x in zip(derived_names, a)})
+        for c, (expr, (name, _)) in enumerate(zip(parsed, entries)):
+            try:
+                Bv[k, c] = expr.value(env)
+            except expressions.ExpressionError as exc:
+                fail(chain.source, f"{where}.{name}", str(exc))
+    T, *_ = np.linalg.lstsq(A, Bv, rcond=None)
+    T = T.T
+    for c, (name, _) in enumerate(entries):
+        residual = np.linalg.norm(Bv[:, c] - A @ T[c]) / max(np.linalg.norm(Bv[:, c]), 1e-300)
+        if not residual < RESIDUAL_TOLERANCE:
+            fail(chain.source, f"{where}.{name}", f"not a linear combination of the derived "
+                 f"entries (relative residual {residual:.2g}); expected one")
+    cond = np.linalg.cond(T)
+    if not cond < CONDITION_LIMIT:
+        fail(chain.source, where, f"the entries do not span the derived basis (T is singular, "
+                                  f"condition number {cond:.2g}); expected independent entries")
+    snapped = np.vectorize(identify.snap)(T)
+    return snapped if np.abs(snapped - T).max() <= 1e-9 * max(1.0, np.abs(T).max()) else T
 
 
-def _named(chain: Chain, part: str, entries, derived: list[Entry], columns, coords, values):
-    try:
-        T, _ = basis.transform(list(entries), [e.expression for e in derived],
-                               [e.name for e in derived], values, SEED_BASIS)
-    except basis.BasisError as exc:
-        fail(chain.source, f"basis.{part}", str(exc))
-    Tinv = T.inv()
-    a = [sp.expand(sum(T[i, j] * derived[j].expression for j in range(len(derived))))
-         for i in range(len(derived))]
-    new = [Entry(name, e, float(e.subs({sp.Symbol(k): v for k, v in values.items()})
-                                .evalf(17))) for (name, _), e in zip(entries, a)]
-    p = len(derived)
-
-    def mix(old, reduce):
-        return [reduce(sum((Tinv[j, b] * old[j] for j in range(p) if Tinv[j, b] != 0),
-                           old[0] * 0)) for b in range(p)]
-
-    if part == "a_k":
-        m = len(columns[0])
-        cols = [[columns[j][i] for j in range(p)] for i in range(m)]
-        mixed = [mix(row, coords.reduce) for row in cols]
-        return new, [[mixed[i][b] for i in range(m)] for b in range(p)]
-    M, G = columns
-    return new, (mix(M, coords.reduce_matrix), mix(G, coords.reduce_matrix))
+def _check_task(chain: Chain, s, data, a_k) -> None:
+    """Refuse a task that is singular at every sampled configuration (step 5)."""
+    states = identify.sample_states(s, 20, identify.SEED_KINEMATICS)
+    ratios = singular_values(data, a_k, [q for q, *_ in states])
+    if not ratios.max() > SINGULAR_TASK:
+        qs = [q for q, *_ in states]
+        still = [chain.active[j] for j in still_joints(data, a_k, qs)]
+        if still and not chain.orientation:
+            fail(chain.source, "task", f"{list(chain.task_names)} is singular at every "
+                 f"configuration: joint {', '.join(still)} does not move the task point "
+                 f"(the origin of {chain.tip} lies on its axis); expected a task point off "
+                 f"it: a tip link further out, or a tip_offset (--tip-offset X,Y,Z) in "
+                 f"{chain.tip}'s frame")
+        fail(chain.source, "task", f"{list(chain.task_names)} is singular at every "
+             f"configuration (J has rank below {chain.m} wherever it was sampled); expected "
+             "task components the joints can move independently, e.g. the coordinates of "
+             "the plane an arm moves in")

@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping
 
+from robocosim import names
 from robocosim.errors import DescriptionError
 from robocosim.keys import Key, Kind, Numbers, Strings, Table, Text, unknown
 
@@ -72,8 +73,14 @@ TOP: tuple[Key, ...] = (
         "non-active movable joint is frozen at 0", "rad or m", default={}),
     Key("tip", Text(), "the link whose origin is the task-space point", default=None,
         default_text="the one leaf link"),
-    Key("task", TASK, "base-frame position components of the tip (x, y, z) that make the task "
-        "space, as many as active joints", default=None,
+    Key("tip_offset", Numbers(3), "a task point off the tip link's origin, in the tip's frame: "
+        "a fixed frame TIP_point is added there and is the task point (each nonzero component "
+        "a kinematic parameter, as a joint origin's); for an arm whose last link's origin lies "
+        "on its last joint's axis", "m", default=None, default_text="none: the tip's origin"),
+    Key("task", TASK, "the task space: base-frame position components of the tip (some of x, "
+        "y, z), then optionally its orientation (rx, ry, rz, all three: a rotation-vector "
+        "error in the base frame); at most as many components as active joints (fewer: a "
+        "redundant arm)", default=None,
         default_text="x, y, z up to the number of active joints"),
     Key("gravity", Numbers(3), "gravity in the base frame", "m/s2", default=None,
         default_text="[0, 0, -9.81]"),
@@ -103,8 +110,8 @@ JOINT: tuple[Key, ...] = (
 
 LINK: tuple[Key, ...] = (
     Key("name", Text(), "the link's name, unique"),
-    Key("mass", Slot(), "the link's mass, > 0 (without it the link is a massless frame, "
-        "allowed only for a leaf or a chain of fixed joints ending in leaves)", "kg",
+    Key("mass", Slot(), "the link's mass, > 0; without it (or 0 with no inertia) the link is "
+        "a massless frame, which must be fixed to a link with mass", "kg",
         default=None, default_text="none"),
     Key("com", Slots(3), "centre of mass in the link frame", "m", default=[0.0, 0.0, 0.0]),
     Key("rpy", Numbers(3), "rotation of the frame the inertia is given in", "rad",
@@ -125,6 +132,15 @@ BASIS: tuple[Key, ...] = (
 
 def fail(source: str, where: str, message: str):
     raise DescriptionError(f"{source}: {where}: {message}")
+
+
+def name_of(source: str, where: str, name) -> str:
+    """``name`` if it is a usable name (:func:`robocosim.names.check_name`), else a
+    DescriptionError naming ``where``."""
+    try:
+        return names.check_name(name, where)
+    except names.BadName as exc:
+        fail(source, where, str(exc).split(": ", 1)[1])
 
 
 def failer(source: str):

@@ -10,7 +10,11 @@ masses and inertias are unknown, the joint axes are not):
 - every mass is a parameter; an inertia entry is a parameter unless it is exactly 0;
 - rotations (rpy, joint axes), joint types and lock angles are structure;
 - a prismatic joint has a parameter ``<joint>_scale`` (true value 1) that scales its axis,
-  so that its travel enters x = f(q) linearly like a length.
+  so that its travel enters x = f(q) linearly like a length;
+- a link with mass 0 and no inertia (or no ``<inertial>``) is a massless frame.
+
+The task is a subset of the tip's position components in the base frame (x, y, z) and,
+optionally, its whole orientation (rx, ry, rz: the three together, after the positions).
 
 A slot holds either ``None`` (an exact zero) or the name of a :class:`Parameter`.
 """
@@ -23,8 +27,11 @@ from typing import Mapping
 #: Joint types that move: revolute and continuous turn about the axis, prismatic slides.
 MOVABLE = ("revolute", "continuous", "prismatic")
 JOINT_TYPES = (*MOVABLE, "fixed")
-#: Task-space components: the tip's position in the base frame.
+#: Task-space position components: the tip's position in the base frame.
 TASK_COMPONENTS = ("x", "y", "z")
+#: The orientation components of a task: a rotation-vector error in the base frame, whose
+#: rates are the tip's angular velocity in the base frame. Always the three together.
+ORIENTATION_COMPONENTS = ("rx", "ry", "rz")
 #: Order of the six independent entries of an inertia tensor.
 INERTIA_ENTRIES = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
@@ -57,6 +64,7 @@ class Joint:
     rpy: Vector3
     axis: Vector3
     scale: Slot = None
+    mimic: tuple[str, float, float] | None = None   # (leader joint, multiplier, offset)
 
     @property
     def movable(self) -> bool:
@@ -96,7 +104,8 @@ class Chain:
     ``joints`` are in topological order (every joint after the one that moves its parent
     link); ``active`` are the joint names that are the coordinates q, in chain order;
     ``locks`` gives every other movable joint's frozen value (rad or m); ``task`` are
-    indices into :data:`TASK_COMPONENTS`; ``gravity`` is in the base frame (m/s2).
+    indices into :data:`TASK_COMPONENTS` (the position rows); ``orientation`` adds the three
+    rows of :data:`ORIENTATION_COMPONENTS`; ``gravity`` is in the base frame (m/s2).
     """
 
     name: str
@@ -111,6 +120,7 @@ class Chain:
     gravity: Vector3
     basis: Basis = Basis()
     source: str = ""
+    orientation: bool = False
 
     def joint(self, name: str) -> Joint:
         return next(j for j in self.joints if j.name == name)
@@ -140,4 +150,11 @@ class Chain:
 
     @property
     def task_names(self) -> tuple[str, ...]:
-        return tuple(TASK_COMPONENTS[i] for i in self.task)
+        """The task components, positions first: e.g. ("x", "y", "z", "rx", "ry", "rz")."""
+        return tuple(TASK_COMPONENTS[i] for i in self.task) + (
+            ORIENTATION_COMPONENTS if self.orientation else ())
+
+    @property
+    def m(self) -> int:
+        """The number of task components (position rows, then 3 orientation rows)."""
+        return len(self.task) + (3 if self.orientation else 0)

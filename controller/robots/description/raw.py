@@ -35,6 +35,7 @@ class RawJoint:
     origin: tuple[RawSlot, RawSlot, RawSlot] = (0.0, 0.0, 0.0)
     rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
     axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    mimic: tuple[str, float, float] | None = None   # (leader joint, multiplier, offset)
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,7 @@ class Options:
     joints: tuple[str, ...] | None = None
     lock: Mapping[str, float] = field(default_factory=dict)
     tip: str | None = None
+    tip_offset: tuple[float, float, float] | None = None
     task: tuple[str, ...] | None = None
     gravity: tuple[float, float, float] | None = None
     parameters: Mapping[str, float] = field(default_factory=dict)

@@ -37,6 +37,7 @@ def options(source: str, data: Mapping[str, Any]) -> Options:
         joints=tuple(top["joints"]) if top["joints"] is not None else None,
         lock=_numbers(source, "lock", top["lock"]),
         tip=top["tip"],
+        tip_offset=tuple(top["tip_offset"]) if top["tip_offset"] is not None else None,
         task=tuple(top["task"]) if top["task"] is not None else None,
         gravity=tuple(top["gravity"]) if top["gravity"] is not None else None,
         parameters=table if inline else {},

@@ -5,8 +5,8 @@
 
 #include "model.h"
 
-#define MAXN (ROBOT_ND > ROBOT_NK ? (ROBOT_ND > ROBOT_N ? ROBOT_ND : ROBOT_N) \
-                                  : (ROBOT_NK > ROBOT_N ? ROBOT_NK : ROBOT_N))
+#define MAX2(a, b) ((a) > (b) ? (a) : (b))
+#define MAXN MAX2(MAX2(RC_PD, RC_PK), LAW_K_SIZE)
 #define JACOBI_SWEEPS 60
 
 /* Zero a[p][q] of the symmetric n x n matrix a by one Jacobi rotation. */
@@ -66,7 +66,7 @@ static bool check_gain(const char *name, int n, const double A[], bool semi, cha
 }
 
 static bool check_box(const ModelData *m, char *message, size_t size) {
-    for (int i = 0; i < ROBOT_NK; i++) {
+    for (int i = 0; i < RC_PK; i++) {
         if (m->projection_lower[i] <= m->projection_upper[i]) continue;
         snprintf(message, size, "projection: expected lower <= upper, got "
                  "projection.lower[%d] = %.17g > projection.upper[%d] = %.17g", i + 1,
@@ -79,11 +79,11 @@ static bool check_box(const ModelData *m, char *message, size_t size) {
 bool checkParameters(const ModelData *m, char *message, size_t size) {
     const LawGains *g = &m->gains;
 #ifdef LAW_CHECKS_K
-    if (!check_gain("K", ROBOT_N, g->K, false, message, size)) return false;
+    if (!check_gain("K", LAW_K_SIZE, g->K, false, message, size)) return false;
 #endif
 #ifdef LAW_CHECKS_GAMMA_D
-    if (!check_gain("Gamma_d", ROBOT_ND, g->Gamma_d, true, message, size)) return false;
+    if (!check_gain("Gamma_d", RC_PD, g->Gamma_d, true, message, size)) return false;
 #endif
-    if (!check_gain("Gamma_k", ROBOT_NK, g->Gamma_k, true, message, size)) return false;
+    if (!check_gain("Gamma_k", RC_PK, g->Gamma_k, true, message, size)) return false;
     return check_box(m, message, size);
 }

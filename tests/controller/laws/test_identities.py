@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from controller import laws, robots
-from controller.laws import common
-from controller.laws.linalg import lu_factor, lu_solve
+from controller.laws.kernels import common
+from controller.laws.kernels.linalg import lu_factor, lu_solve
 
 PLANAR = robots.get("planar2r")
 A_D, A_K = PLANAR.true_parameters()

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from controller import laws, robots
-from controller.laws import projection
+from controller.laws.kernels import projection
 from controller.trajectories import Circle
 from fmus.twin import Planar2RTwin
 
@@ -39,7 +39,9 @@ def sampled_run(params, t_end=10.0, h=0.005):
 def test_without_projection_the_estimate_goes_singular():
     params = laws.get("controller1").make_params(MODEL, **GAINS)
     status, t, dets, _ = sampled_run(params, t_end=3.0)
-    assert status == laws.SINGULAR and t < 1.0
+    # |det J_hat| falls to about 0.02, the command through J_hat^-1 grows, and the arm's
+    # state is no longer finite at 0.28 s: the step given NaN measurements says NONFINITE
+    assert status == laws.NONFINITE and t < 1.0
     assert np.abs(dets).min() < 0.05
 
 

@@ -2,7 +2,8 @@
 
 :class:`Oracle` builds the model from the URDF, locks the non-active joints at their lock
 values (``buildReducedModel``), sets the gravity, and answers in the derivation's joint
-order: f (frame placement), J (LOCAL_WORLD_ALIGNED frame Jacobian, task rows), M (crba),
+order: f (frame placement), J (LOCAL_WORLD_ALIGNED frame Jacobian: the task's position rows, then
+its angular rows for an orientation task), the tip's rotation, M (crba),
 C qd + g (rnea at zero acceleration), g, RNEA, Mdot = C_pin + C_pin^T (Pinocchio's Coriolis
 matrix satisfies it) and ABA. A continuous joint's configuration is (cos q, sin q).
 """
@@ -34,6 +35,7 @@ class Oracle:
         self.joints = [self.model.joints[self.model.getJointId(n)] for n in chain.active]
         self.frame = self.model.getFrameId(chain.tip)
         self.task = list(chain.task)
+        self.orientation = chain.orientation
         self.order = [j.idx_v for j in self.joints]
 
     def q(self, q) -> np.ndarray:
@@ -63,7 +65,12 @@ class Oracle:
     def jacobian(self, q) -> np.ndarray:
         J = pin.computeFrameJacobian(self.model, self.data, self.q(q), self.frame,
                                      pin.LOCAL_WORLD_ALIGNED)
-        return J[:3][self.task][:, self.order]
+        rows = [J[:3][self.task]] + ([J[3:6]] if self.orientation else [])
+        return np.vstack(rows)[:, self.order]
+
+    def rotation(self, q) -> np.ndarray:
+        pin.framesForwardKinematics(self.model, self.data, self.q(q))
+        return self.data.oMf[self.frame].rotation.copy()
 
     def inertia(self, q) -> np.ndarray:
         M = pin.crba(self.model, self.data, self.q(q))

@@ -1,6 +1,8 @@
-"""Derived models against Pinocchio, at random states, on five arms of tests/.../urdfs:
-f, J, M, C qd + g, g and RNEA to 1e-9; Y_k a_k = J xi and Y_d(q, qd, qd, qdd) a_d = RNEA;
-Mdot - 2C skew-symmetric (Mdot = C_pin + C_pin^T, exact, not a finite difference)."""
+"""Derived models against Pinocchio, at random states, on the test arms (five of
+tests/.../urdfs; the UR5 with a pose and a position task and the 7-joint Panda, as
+example-robot-data ships them): f, J (every row), the tip's rotation, M, C qd + g, g and RNEA
+to 1e-9; Y_k a_k = J xi and Y_d(q, qd, qd, qdd) a_d = RNEA; Mdot - 2C skew-symmetric
+(Mdot = C_pin + C_pin^T, exact, not a finite difference)."""
 
 from __future__ import annotations
 
@@ -63,9 +65,19 @@ def test_inverse_dynamics_and_dynamic_regressor_match_rnea(arm):
 
 
 def test_kinematic_regressor_times_a_k_is_pinocchios_jacobian_times_xi(arm):
-    tok = arm.model.token
+    """In the position rows (Property 1); the orientation rows of Y_k are zero: no length
+    enters them."""
+    tok, mp = arm.model.token, arm.model.m_pos
     for q, _, xi, _ in states(arm, 4):
-        assert_close(robots.Y_k(tok, q, xi) @ arm.a_k, arm.oracle.jacobian(q) @ xi, "Y_k a_k")
+        Yk = robots.Y_k(tok, q, xi)
+        assert_close(Yk[:mp] @ arm.a_k, (arm.oracle.jacobian(q) @ xi)[:mp], "Y_k a_k")
+        assert np.all(Yk[mp:] == 0.0)
+
+
+def test_the_tips_rotation_is_pinocchios(arm):
+    tok = arm.model.token
+    for q, *_ in states(arm, 8):
+        assert_close(robots.orientation(tok, q), arm.oracle.rotation(q), "R")
 
 
 def test_mdot_minus_two_c_is_skew_symmetric(arm):
@@ -80,7 +92,8 @@ def test_dynamic_regressor_columns_are_independent_over_the_state_space(arm):
     tok = arm.model.token
     rows = [robots.Y_d(tok, q, qd, z, zd) for q, qd, z, zd in states(arm, 6)]
     Y = np.vstack(rows)
-    s = np.linalg.svd(Y / np.abs(Y).max(), compute_uv=False)
+    Y = Y / np.linalg.norm(Y, axis=0)   # columns of every scale count alike
+    s = np.linalg.svd(Y, compute_uv=False)
     assert s[-1] > 1e-8 * s[0], f"{arm.name}: singular values {s}"
 
 

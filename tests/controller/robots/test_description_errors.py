@@ -80,29 +80,99 @@ def test_active_joint_off_the_chain_to_the_tip(tmp_path):
     assert "j2" in message and "not on the chain" in message
 
 
-def test_task_size_must_equal_the_number_of_active_joints(tmp_path):
+def test_a_task_larger_than_the_joint_space_is_refused(tmp_path):
     message = refused(tmp_path, two_link_arm(), Options(task=("x", "y", "z")))
-    assert "task" in message and "expected 2" in message
+    assert "task: 3 components" in message and "expected at most 2" in message
 
 
-def test_moving_link_without_inertial(tmp_path):
+def test_a_task_smaller_than_the_joint_space_is_a_redundant_arm(tmp_path):
+    chain = read(tmp_path, two_link_arm(), Options(task=("y",)))
+    assert chain.task_names == ("y",) and chain.m == 1 and len(chain.active) == 2
+
+
+@pytest.mark.parametrize("task, problem", [
+    (("x", "rx", "ry", "rz"), "larger than the joint space"),
+    (("rx", "ry", "rz"), "at least one position component"),
+    (("x", "rx"), "all three of rx, ry, rz"),
+    (("rz", "ry", "rx", "x"), "position components first"),
+    (("x", "q"), "expected components of"),
+])
+def test_orientation_components_come_three_together_after_a_position(tmp_path, task, problem):
+    six = two_link_arm(joints=[joint("j1", "base", "a", xyz="0 0 0"), joint("j2", "a", "b"),
+                               joint("tip_fix", "b", "tip", kind="fixed")])
+    message = refused(tmp_path, six, Options(task=task))
+    assert problem in message
+
+
+def test_moving_link_whose_rigid_group_has_no_mass_is_refused_naming_it(tmp_path):
     text = two_link_arm(links=[link("base", inertial=False), link("a", inertial=False),
                                link("b"), link("tip", inertial=False)])
     message = refused(tmp_path, text)
-    assert message.endswith("link a: a moving link has no inertial; expected one (mass, com, "
-                            "inertia) unless it is a massless leaf frame")
+    assert message.endswith("link a: moves, but it and every link rigidly attached to it (a) "
+                            "have no mass; expected a mass in that group (a massless frame "
+                            "must be fixed to a body)")
+
+
+def test_a_massless_link_between_bodies_joined_by_fixed_joints_is_a_frame_of_them(tmp_path):
+    """The Panda's panda_link8: mass 0, fixed between link 7 and the hand."""
+    text = two_link_arm(
+        links=[link("base", inertial=False), link("a"), link("b"),
+               link("flange", mass=0.0, ixx=0.0).replace(
+                   'iyy="0.02" izz="0.02"', 'iyy="0" izz="0"'), link("hand"),
+               link("tip", inertial=False)],
+        joints=[joint("j1", "base", "a", xyz="0 0 0"), joint("j2", "a", "b"),
+                joint("f", "b", "flange", kind="fixed"), joint("h", "flange", "hand",
+                                                                kind="fixed"),
+                joint("tip_fix", "hand", "tip", kind="fixed")])
+    chain = read(tmp_path, text)
+    assert chain.link("flange").inertial is None and chain.link("hand").inertial is not None
+
+
+def test_a_massless_group_at_the_end_of_the_chain_is_refused(tmp_path):
+    text = two_link_arm(links=[link("base", inertial=False), link("a"),
+                               link("b", inertial=False), link("tip", inertial=False)])
+    message = refused(tmp_path, text)
+    assert "link b: moves, but it and every link rigidly attached to it (b, tip)" in message
+
+
+def test_a_mimic_joint_that_would_move_is_refused_naming_it(tmp_path):
+    mimic = joint("j2", "a", "b").replace("</joint>", '<mimic joint="j1"/></joint>')
+    text = two_link_arm(joints=[joint("j1", "base", "a", xyz="0 0 0"), mimic,
+                                joint("tip_fix", "b", "tip", kind="fixed")])
+    message = refused(tmp_path, text)
+    assert "joint j2: mimics joint j1 (a coupled joint)" in message
+
+
+def test_a_locked_mimic_joint_follows_its_locked_leader(tmp_path):
+    mimic = joint("j3", "b", "c").replace("</joint>", '<mimic joint="j2" multiplier="-2" '
+                                                       'offset="0.1"/></joint>')
+    text = two_link_arm(links=[link("base", inertial=False), link("a"), link("b"), link("c"),
+                               link("tip", inertial=False)],
+                        joints=[joint("j1", "base", "a", xyz="0 0 0"), joint("j2", "a", "b"),
+                                mimic, joint("tip_fix", "a", "tip", kind="fixed")])
+    chain = read(tmp_path, text, Options(joints=("j1",), lock={"j2": 0.25}, tip="tip"))
+    assert chain.locks["j3"] == -2 * 0.25 + 0.1
+    message = refused(tmp_path, text, Options(joints=("j1",), lock={"j2": 0.25, "j3": 0.0},
+                                              tip="tip"))
+    assert "lock: j3: the joint mimics j2, which puts it at -0.4" in message
 
 
 def test_massless_tip_frame_is_accepted(tmp_path):
     assert read(tmp_path, two_link_arm()).link("tip").inertial is None
 
 
-@pytest.mark.parametrize("mass", [0.0, -1.0])
-def test_non_positive_mass(tmp_path, mass):
-    text = two_link_arm(links=[link("base", inertial=False), link("a"), link("b", mass=mass),
+def test_negative_mass(tmp_path):
+    text = two_link_arm(links=[link("base", inertial=False), link("a"), link("b", mass=-1.0),
                                link("tip", inertial=False)])
     message = refused(tmp_path, text)
     assert "link b mass" in message and "expected a mass > 0" in message
+
+
+def test_mass_zero_with_an_inertia_is_refused(tmp_path):
+    text = two_link_arm(links=[link("base", inertial=False), link("a"), link("b", mass=0.0),
+                               link("tip", inertial=False)])
+    message = refused(tmp_path, text)
+    assert "link b inertia: mass 0 with a nonzero inertia" in message
 
 
 def test_inertia_that_is_not_positive_definite(tmp_path):
@@ -188,10 +258,6 @@ def test_a_robot_toml_of_the_urdfs_size_limit_reads(tmp_path):
     assert description.read(path).active == ("j1", "j2")
 
 
-@pytest.mark.xfail(strict=True, reason="a robot TOML has no size limit yet: robot_toml.load "
-                                       "reads and parses the whole file (robocosim.tomlio."
-                                       "load_toml); the URDF's limit (urdf.MAX_BYTES) is "
-                                       "expected to hold for it too")
 def test_a_robot_toml_one_byte_over_the_size_limit_is_refused(tmp_path):
     (tmp_path / "arm.urdf").write_text(two_link_arm())
     path = tmp_path / "robot.toml"

@@ -35,5 +35,5 @@ def test_kernels_are_the_hand_written_ones(name):
                 "coriolis": (q, qd, a_d), "gravity": (q, a_d)}
         for kernel in KERNELS:
             ours = getattr(robots, kernel)(derived.token, *args[kernel])
-            theirs = getattr(robots, kernel)(hand.token, *args[kernel])
+            theirs = getattr(hand, kernel)(*args[kernel])
             np.testing.assert_allclose(ours, theirs, rtol=1e-13, atol=1e-13, err_msg=kernel)

@@ -141,11 +141,19 @@ def test_unknown_physical_parameter_is_rejected_by_name():
         PLANAR.true_parameters({"tool_weight": 1.0})
 
 
-def test_unregistered_token_names_the_registered_models():
+def test_a_kernel_of_something_that_is_not_a_robot_says_what_it_expected():
     from typing import NamedTuple
 
     class Unknown(NamedTuple):
         n: int = 2
 
-    with pytest.raises(TypeError, match="Robot_planar2r_"):
+    with pytest.raises(TypeError, match="expected a robot model or its RobotData, got Unknown"):
         robots.jacobian(Unknown(), np.zeros(2), np.zeros(3))
+
+
+def test_inconsistent_robot_data_is_refused_before_any_kernel_runs():
+    from controller.robots.data import check
+
+    bad = PLANAR.data._replace(frame_parent=PLANAR.data.frame_parent[::-1].copy())
+    with pytest.raises(ValueError, match="frame_parent"):
+        check(bad)

@@ -19,13 +19,15 @@ def derived_dir(tmp_path_factory):
     return out
 
 
-def test_derive_writes_the_model_kernels_c_library_plant_sources_and_both_fmus(derived_dir):
+def test_derive_writes_the_model_plant_sources_and_both_fmus_and_no_code(derived_dir):
     names = {p.relative_to(derived_dir).as_posix() for p in derived_dir.rglob("*")
              if p.is_file()}
-    for expected in ("description.toml", "model.toml", "kernels.py", "ports.toml",
-                     "c/vertical_2r.h", "c/vertical_2r.c", "fmu/model.c", "fmu/config.h",
+    for expected in ("description.toml", "model.toml", "ports.toml", ".robocosim-robot",
+                     "fmu/model.c", "fmu/config.h", "fmu/robot_data.c", "fmu/robot_data.h",
                      "fmu/variables.toml", "fmi2/vertical_2r.fmu", "fmi3/vertical_2r.fmu"):
         assert expected in names
+    # the model is data: no Python of the robot's own, nothing to import
+    assert not [n for n in names if n.endswith(".py")]
     model = robots.load(derived_dir)
     assert model.joint_names == ("shoulder", "elbow") and model.task_names == ("x", "z")
 
@@ -48,7 +50,12 @@ def test_show_a_bundled_robot_by_name(capsys):
 
 
 @pytest.mark.parametrize("flags, message", [
-    (["--task", "x,y,z"], "expected 2"),
+    (["--task", "x,y,z"], "expected at most 2"),
+    (["--task", "x,y"], "is singular at every configuration"),
+    (["--lock", "elbow=nan"], "lock: elbow"),
+    (["--gravity", "nan,0,0"], "gravity: expected 3 finite numbers"),
+    (["--name", "a" * 300], "a name of 300 characters"),
+    (["--name", "two\nlines"], "holds a control character"),
     (["--tip", "nowhere"], "tip nowhere: not a link"),
     (["--lock", "shoulder"], "--lock: expected NAME=VALUE"),
     (["--gravity", "0,0"], "--gravity: expected 3 comma-separated numbers"),
@@ -93,5 +100,29 @@ def test_a_scenario_names_a_derived_robot_by_a_path_relative_to_its_file(derived
     assert sc.model.name == "vertical_2r"
     from robocosim.errors import ScenarioError
 
-    with pytest.raises(ScenarioError, match="robot: 'nowhere' is neither a bundled robot"):
+    with pytest.raises(ScenarioError, match="robot: 'nowhere' is not a bundled robot"):
         loads(text.format(robot="nowhere"), "s.toml", tmp_path)
+
+
+def test_a_bare_name_is_a_bundled_robot_and_a_path_is_a_folder(derived_dir, tmp_path):
+    """A folder named like a bundled robot is refused as ambiguous by its bare name and
+    read by its path form; a bare name that is only a folder says how to write it."""
+    import shutil
+
+    from cosim.scenario import loads
+    from robocosim.errors import ScenarioError
+
+    shutil.copytree(derived_dir, tmp_path / "planar2r")
+    shutil.copytree(derived_dir, tmp_path / "mine")
+    text = ('robot = "{robot}"\nduration = 0.1\n[law]\nname = "velocity_controller1"\n'
+            'alpha = 5.0\nbeta = 0.5\nGamma_k = 0.0\n[trajectory]\nkind = "circle"\n'
+            'center = [0.5, 0.5]\nradius = 0.05\nomega = 1.0\n[initial]\nq = [0.3, 0.3]\n'
+            'ahat_k = {ahat_k}\n')
+    with pytest.raises(ScenarioError, match=r"'planar2r' is a bundled robot, and .*planar2r is "
+                                            r"a derived folder too; write \"./planar2r\""):
+        loads(text.format(robot="planar2r", ahat_k="[1, 1, 1]"), "s.toml", tmp_path)
+    sc = loads(text.format(robot="./planar2r", ahat_k="[0.45, 0.8, 0.7, 0.05]"), "s.toml",
+               tmp_path)
+    assert sc.model.name == "vertical_2r"
+    with pytest.raises(ScenarioError, match=r"for the folder .*mine, write \"./mine\""):
+        loads(text.format(robot="mine", ahat_k="[1]"), "s.toml", tmp_path)

@@ -3,6 +3,7 @@ crash of the FMU's binary; each ends the run with a status and a message, the da
 
 from __future__ import annotations
 
+import ctypes
 import json
 import subprocess
 import sys
@@ -13,6 +14,7 @@ import pytest
 from cosim import api, fmu
 from cosim.cli import main
 from cosim.fmu import logger, slave
+from cosim.master import native_loop
 from robocosim.errors import FmuError
 
 SHORT = {"duration": 2.0, "error_window": [1.0, 2.0]}
@@ -102,6 +104,22 @@ class _Statuses:
         return self.real(comp, t, h, flag)
 
 
+#: fmi2DoStep(component, t, h, noSetFMUStatePriorToCurrentPoint) and
+#: fmi2GetReal(component, vr[], nvr, value[]) as C function types, so that a fault made in
+#: Python is called from the compiled loop as the FMU's own function would be
+DO_STEP = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_double, ctypes.c_double,
+                           ctypes.c_int)
+GET_REAL = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint),
+                            ctypes.c_size_t, ctypes.POINTER(ctypes.c_double))
+LOOPS = ["compiled", "python"]
+
+
+def _choose_loop(loop: str, monkeypatch) -> None:
+    """Run on the compiled block (C callbacks) or force the per-step Python loop."""
+    if loop == "python":
+        monkeypatch.setattr(native_loop, "unsupported", lambda scenario, plant: "the test")
+
+
 def _faulty_plant(bundled_fmus, status: int, at: float):
     plant = slave.CoSimPlant(fmu.read_info(bundled_fmus["2.0"]), ["tau1", "tau2"], OUTPUTS)
     plant._do = _Statuses(plant._do, status, at, plant.log)
@@ -124,14 +142,17 @@ def test_status_worse_than_warning_raises_and_fatal_allows_no_further_call(
     assert bool(freed) is frees            # after FATAL not even fmi2FreeInstance is called
 
 
+@pytest.mark.parametrize("loop", LOOPS)
 @pytest.mark.parametrize("status, label", [(2, "DISCARD"), (4, "FATAL")])
 def test_discard_or_fatal_mid_run_ends_the_run_failed_with_the_data_kept(
-        status, label, monkeypatch, reference, tmp_path):
+        status, label, loop, monkeypatch, reference, tmp_path):
     opened = slave.CoSimPlant._open
+    _choose_loop(loop, monkeypatch)
 
     def open_then_fail_from_half_a_second(self):
         opened(self)
-        self._do = _Statuses(self._do, status, 0.5, self.log)
+        self._do = DO_STEP(_Statuses(self._do, status, 0.5, self.log))
+        self._keep = self._do
 
     monkeypatch.setattr(slave.CoSimPlant, "_open", open_then_fail_from_half_a_second)
     result = api.run(api.load_scenario("controller1", SHORT), tmp_path / "run")
@@ -141,16 +162,30 @@ def test_discard_or_fatal_mid_run_ends_the_run_failed_with_the_data_kept(
     assert_rows_kept(result, reference, 101)
 
 
+@pytest.mark.parametrize("loop", LOOPS)
 def test_non_finite_output_mid_run_ends_the_run_diverged_with_the_data_kept(
-        monkeypatch, reference, tmp_path):
-    read = slave.CoSimPlant.read
+        loop, monkeypatch, reference, tmp_path):
+    bound = slave.CoSimPlant._bind
+    _choose_loop(loop, monkeypatch)
 
-    def read_nan_from_half_a_second(self):
-        read(self)
-        if self.time >= 0.5 - 1e-12:
-            self.y[4] = np.nan
+    def bind_then_read_nan_from_half_a_second(self, *ports):
+        bound(self, *ports)
+        real_do, real_get, reached = self._do, self._get, [0.0]
 
-    monkeypatch.setattr(slave.CoSimPlant, "read", read_nan_from_half_a_second)
+        def do(comp, t, h, flag):
+            reached[0] = t + h
+            return real_do(comp, t, h, flag)
+
+        def get(comp, vr, nvr, value):
+            status = real_get(comp, vr, nvr, value)
+            if reached[0] >= 0.5 - 1e-12:
+                value[4] = np.nan           # x1
+            return status
+
+        self._do, self._get = DO_STEP(do), GET_REAL(get)
+        self._keep = (self._do, self._get)
+
+    monkeypatch.setattr(slave.CoSimPlant, "_bind", bind_then_read_nan_from_half_a_second)
     result = api.run(api.load_scenario("controller1", SHORT), tmp_path / "run")
     assert result.status == "diverged"
     assert result.metrics["message"] == "non-finite plant output"

@@ -18,7 +18,8 @@ def bundled() -> dict:
 
 def test_bundled_map_has_every_signal_with_si_scaling():
     ports = portmap.parse(bundled(), "bundled")
-    assert set(ports.signals) == set(portmap.SIGNALS)
+    assert set(ports.signals) == set(portmap.SIGNALS) - set(portmap.ORIENTATION_OUTPUTS)
+    assert not ports.orientation and ports.n == 2 and ports.m_pos == 2
     assert ports.start == {"q": ("q1_start", "q2_start"), "qd": ("qd1_start", "qd2_start")}
     assert np.all(ports.output_scaling()[0] == 1.0) and np.all(ports.output_scaling()[1] == 0)
     assert ports.parameters_for("velocity") == {"input_mode": 1}
@@ -47,7 +48,11 @@ def edited(path: list[str], value) -> dict:
     (["signals", "q", "unit"], 3, r"signals.q.unit: expected a string, got 3"),
     (["signals", "q", "gain"], 3, r"signals.q.gain: unknown key"),
     (["signals", "xd"], KeyError, r"signals: missing output signal\(s\) \['xd'\]"),
-    (["signals", "x", "variables"], ["x1"], r"signals: signals have different sizes"),
+    (["signals", "x", "variables"], ["x1"], r"signals: x has 1 variables and xd 2; expected "
+                                            r"the same number"),
+    (["signals", "q", "variables"], ["q1"], r"signals: the joint signals have different sizes"),
+    (["signals", "orientation"], {"variables": ["a", "b", "c", "d"]},
+     r"signals: orientation without omega; expected both"),
     (["start", "q"], ["q1_start"], r"start.q: expected a list of 2 FMU variable names"),
     (["start", "x"], ["a", "b"], r"start.x: unknown key"),
     (["modes", "servo"], {"input_mode": 1}, r"modes.servo: unknown key"),

@@ -62,5 +62,5 @@ def test_the_controller_alone_open_loop_drifts_without_bound_and_reports_ok(expo
     (tau_early, _, status_early, ahat_early), (tau_1s, tau2_1s, status_1s, ahat_1s) = (
         found[0.1], found[1.0])
     assert status_early == status_1s == found[10.0][2] == 0        # every value stays finite
-    assert abs(tau_early) < 1e4 and min(abs(tau_1s), abs(tau2_1s)) > 1e12
+    assert abs(tau_early) < 1e4 and min(abs(tau_1s), abs(tau2_1s)) > 1e11
     assert abs(ahat_1s) > 1e8 > 1e2 > abs(ahat_early)

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from cosim.cli import main
-from fmus import build, windows
+from fmus import build, bundled, windows
 from fmus.build import build_fmu, fmi_headers
 
 DECAY = Path(__file__).parents[2] / "fmus" / "models" / "Decay"
@@ -83,7 +83,7 @@ def test_the_dll_is_rebuilt_from_the_sources_to_the_same_bytes(exported, tmp_pat
 def test_a_dll_only_when_asked(bundled_fmus, tmp_path):
     with zipfile.ZipFile(bundled_fmus["2.0"]) as archive:        # the runs' build: native
         assert not any(n.startswith("binaries/win64/") for n in archive.namelist())
-    fmu = build_fmu(build.bundled_model_dir(), tmp_path, "2.0", windows_binary=True)
+    fmu = build_fmu(bundled.bundled_model_dir(), tmp_path, "2.0", windows_binary=True)
     with zipfile.ZipFile(fmu) as archive:
         assert "binaries/win64/Planar2R.dll" in archive.namelist()
         page = archive.read("documentation/index.html").decode()
@@ -110,7 +110,7 @@ def test_without_the_cross_compiler_the_build_says_so_and_goes_on(monkeypatch, t
 @needs_mingw
 def test_a_cross_compiler_error_is_reported_with_its_message(tmp_path, monkeypatch):
     model = tmp_path / "Model"
-    shutil.copytree(build.bundled_model_dir(), model)
+    shutil.copytree(bundled.bundled_model_dir(), model)
     with open(model / "model.c", "a") as f:
         f.write("\n#ifdef _WIN32\nstatic int wrong_on_windows = undeclared_on_windows;\n#endif\n")
     build_fmu(model, tmp_path / "native", "2.0")                     # Linux: fine

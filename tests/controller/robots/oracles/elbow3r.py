@@ -44,21 +44,14 @@ with c1 = cos q1, s23 = sin(q2 + q3), and so on.
 from __future__ import annotations
 
 import math
-from typing import Mapping, NamedTuple
+from typing import Mapping
 
 import numpy as np
 
-from controller._jit import jit
-from controller.robots.base import Kernels, RobotModel, register
+from tests.controller.robots.oracles import HandModel
 
 
-class Elbow3R(NamedTuple):
-    """Token of the spatial 3-DOF elbow arm (its kernels take no constants)."""
 
-    n: int = 3
-
-
-@jit
 def fkine(q, a_k):
     """Tip position x = f(q) (m) for a_k = [l2, l3, d1] (m)."""
     c2, s2 = math.cos(q[1]), math.sin(q[1])
@@ -71,7 +64,6 @@ def fkine(q, a_k):
     return x
 
 
-@jit
 def jacobian(q, a_k):
     """J(q) = df/dq (m/rad), eq. (2); independent of d1 = a_k[2]."""
     c1, s1 = math.cos(q[0]), math.sin(q[0])
@@ -88,7 +80,6 @@ def jacobian(q, a_k):
     return J
 
 
-@jit
 def jacobian_dot(q, qd, a_k):
     """dJ/dt along qd at fixed a_k (m/(rad.s))."""
     c1, s1 = math.cos(q[0]), math.sin(q[0])
@@ -112,7 +103,6 @@ def jacobian_dot(q, qd, a_k):
     return Jd
 
 
-@jit
 def Y_k(q, xi):
     """Kinematic regressor: J(q) xi = Y_k(q, xi) a_k (Property 1, eq. 3); column 3 is zero."""
     c1, s1 = math.cos(q[0]), math.sin(q[0])
@@ -129,7 +119,6 @@ def Y_k(q, xi):
     return Y
 
 
-@jit
 def Y_d(q, qd, z, zd):
     """Dynamic regressor: M(q) zd + C(q, qd) z + g(q) = Y_d(q, qd, z, zd) a_d (Property 4)."""
     c2, s2, c3, s3 = math.cos(q[1]), math.sin(q[1]), math.cos(q[2]), math.sin(q[2])
@@ -158,7 +147,6 @@ def Y_d(q, qd, z, zd):
     return Y
 
 
-@jit
 def inertia(q, a_d):
     """M(q) (kg.m2), symmetric positive definite (Property 2), for a_d = [A1, ..., A8]."""
     c2, c3, c23 = math.cos(q[1]), math.cos(q[2]), math.cos(q[1] + q[2])
@@ -170,7 +158,6 @@ def inertia(q, a_d):
     return M
 
 
-@jit
 def coriolis(q, qd, a_d):
     """C(q, qd) (kg.m2/s), the Christoffel choice: Mdot - 2C is skew-symmetric (Property 3)."""
     c2, s2 = math.cos(q[1]), math.sin(q[1])
@@ -191,7 +178,6 @@ def coriolis(q, qd, a_d):
     return C
 
 
-@jit
 def gravity(q, a_d):
     """g(q) = dP/dq (N.m), P the potential energy of links 2 and 3 in gravity g0 along -z."""
     c2, c23 = math.cos(q[1]), math.cos(q[1] + q[2])
@@ -257,12 +243,9 @@ def parameters(p: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
     return a_d, a_k
 
 
-KERNELS = Kernels(fkine, jacobian, jacobian_dot, Y_k, Y_d, inertia, coriolis, gravity)
-register(Elbow3R, KERNELS)
-
-MODEL = RobotModel(
+MODEL = HandModel(
     name="elbow3r",
-    token=Elbow3R(),
+    kernels=(fkine, jacobian, jacobian_dot, Y_k, Y_d, inertia, coriolis, gravity),
     joint_names=("q1", "q2", "q3"),
     task_names=("x1", "x2", "x3"),
     ak_names=("l2", "l3", "d1"),
@@ -277,5 +260,5 @@ MODEL = RobotModel(
         "g0 m3 lc3",
     ),
     physical_defaults=PHYSICAL_DEFAULTS,
-    parameters=parameters,
+    parameter_map=parameters,
 )

@@ -19,21 +19,14 @@ with c1 = cos q1, s12 = sin(q1 + q2), and so on.
 from __future__ import annotations
 
 import math
-from typing import Mapping, NamedTuple
+from typing import Mapping
 
 import numpy as np
 
-from controller._jit import jit
-from controller.robots.base import Kernels, RobotModel, register
+from tests.controller.robots.oracles import HandModel
 
 
-class Planar2R(NamedTuple):
-    """Token of the planar 2-DOF arm with a tool (its kernels take no constants)."""
 
-    n: int = 2
-
-
-@jit
 def fkine(q, a_k):
     """Tool-tip position x = f(q) (m) for kinematic parameters a_k (m)."""
     q12 = q[0] + q[1]
@@ -44,7 +37,6 @@ def fkine(q, a_k):
     return x
 
 
-@jit
 def jacobian(q, a_k):
     """J(q) = df/dq (m/rad), eq. (2)."""
     q12 = q[0] + q[1]
@@ -57,7 +49,6 @@ def jacobian(q, a_k):
     return J
 
 
-@jit
 def jacobian_dot(q, qd, a_k):
     """dJ/dt along qd at fixed a_k (m/(rad.s))."""
     q12 = q[0] + q[1]
@@ -71,7 +62,6 @@ def jacobian_dot(q, qd, a_k):
     return Jd
 
 
-@jit
 def Y_k(q, xi):
     """Kinematic regressor: J(q) xi = Y_k(q, xi) a_k (Property 1, eq. 3)."""
     q12 = q[0] + q[1]
@@ -87,7 +77,6 @@ def Y_k(q, xi):
     return Y
 
 
-@jit
 def Y_d(q, qd, z, zd):
     """Dynamic regressor: M(q) zd + C(q, qd) z = Y_d(q, qd, z, zd) a_d (Property 4, eq. 4)."""
     c2, s2 = math.cos(q[1]), math.sin(q[1])
@@ -104,7 +93,6 @@ def Y_d(q, qd, z, zd):
     return Y
 
 
-@jit
 def inertia(q, a_d):
     """M(q) (kg.m2) for a_d = [A3, A4, A1, A2]."""
     c2, s2 = math.cos(q[1]), math.sin(q[1])
@@ -115,7 +103,6 @@ def inertia(q, a_d):
     return M
 
 
-@jit
 def coriolis(q, qd, a_d):
     """C(q, qd) (kg.m2/s), the Christoffel choice: Mdot - 2C is skew-symmetric (Property 3)."""
     h = a_d[0] * math.sin(q[1]) - a_d[1] * math.cos(q[1])
@@ -127,7 +114,6 @@ def coriolis(q, qd, a_d):
     return C
 
 
-@jit
 def gravity(q, a_d):
     """g(q) = 0: the arm moves in a horizontal plane."""
     return np.zeros(2)
@@ -166,16 +152,13 @@ def parameters(p: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
     return np.array([A3, A4, A1, A2]), a_k
 
 
-KERNELS = Kernels(fkine, jacobian, jacobian_dot, Y_k, Y_d, inertia, coriolis, gravity)
-register(Planar2R, KERNELS)
-
-MODEL = RobotModel(
+MODEL = HandModel(
     name="planar2r",
-    token=Planar2R(),
+    kernels=(fkine, jacobian, jacobian_dot, Y_k, Y_d, inertia, coriolis, gravity),
     joint_names=("q1", "q2"),
     task_names=("x1", "x2"),
     ak_names=("l1", "l2 + lt cos q0", "lt sin q0"),
     ad_names=("A3", "A4", "A1", "A2"),
     physical_defaults=PHYSICAL_DEFAULTS,
-    parameters=parameters,
+    parameter_map=parameters,
 )

@@ -4,7 +4,6 @@
 
 #define calculateDerivatives planar2rDerivatives
 #include "../Planar2R/model.c"
-#include "../Planar2R/planar2r.c" /* the robot library the plant model calls */
 #undef calculateDerivatives
 
 static int *volatile nowhere = 0;

@@ -8,7 +8,6 @@
 
 #define calculateDerivatives planar2rDerivatives
 #include "../Planar2R/model.c"
-#include "../Planar2R/planar2r.c" /* the robot library the plant model calls */
 #undef calculateDerivatives
 
 void calculateDerivatives(ModelData *m, double time) {
@@ -17,6 +16,6 @@ void calculateDerivatives(ModelData *m, double time) {
         const ModelInstance *comp =
             (const ModelInstance *)((const char *)m - offsetof(ModelInstance, modelData));
         logError(comp, "injected fault: the drive reports an overcurrent at t = %g s", time);
-        m->der_qd1 = m->der_qd2 = NAN;
+        m->der_qd[0] = m->der_qd[1] = NAN;
     }
 }

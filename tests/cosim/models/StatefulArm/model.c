@@ -5,12 +5,11 @@
 
 #define initialize planar2rInitialize
 #include "../Planar2R/model.c"
-#include "../Planar2R/planar2r.c" /* the robot library the plant model calls */
 #undef initialize
 
 static unsigned long initialisations = 0;
 
 void initialize(ModelData *m) {
     planar2rInitialize(m);
-    m->q1 += 1e-3 * (double)initialisations++;
+    m->q[0] += 1e-3 * (double)initialisations++;
 }
