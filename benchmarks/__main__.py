@@ -54,8 +54,8 @@ def report(fig: dict, hour: float) -> None:
     print(f"  cosim plant wrapper (write, step, read)     {fig['plant_wrapper_us']:8.2f}"
           f"   {fig['plant_wrapper_us'] / raw:5.2f}x raw")
     for name, t in fig["laws"].items():
-        print(f"  law step {name:24s}          {t['compiled_us']:8.2f}   "
-              f"(through the Python dispatcher: {t['dispatch_us']:.2f})")
+        print(f"  law step {name:24s}          {t['c_binding_us']:8.2f}   "
+              f"(C through its Python binding; the numba reference: {t['numba_us']:.2f})")
     print(f"  closed loop, Controller I, recorded         {fig['closed_loop_us']:8.2f}"
           f"   {fig['ratio_closed_loop_to_raw']:5.2f}x raw (target <= 3x)")
     print(f"  real-time factor                            {fig['realtime_factor']:8.0f}x")

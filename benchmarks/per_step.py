@@ -90,10 +90,11 @@ def plant_wrapper(fmu_path: Path, number: int, repeat: int) -> float:
 
 
 def law_steps(number: int, repeat: int) -> dict[str, dict[str, float]]:
-    """Each bundled law's step alone, at the paper's initial state: through the Python
-    dispatcher (``laws.law_step``) and through the compiled entry point the master uses."""
-    from controller import laws
-    from controller._jit import compiled_for
+    """Each bundled law's step alone, at the paper's initial state: the C law through its
+    Python binding (``controller.native.laws.law_step``, what the per-step loop of an
+    isolated plant calls) and the numba reference kernel (``controller.laws.kernels``)."""
+    from controller.laws import kernels
+    from controller.native.laws import law_step as native_step
     from cosim import api
 
     out = {}
@@ -105,10 +106,9 @@ def law_steps(number: int, repeat: int) -> dict[str, dict[str, float]]:
         theta, nxt = sc.theta0.copy(), np.empty_like(sc.theta0)
         u, diag = np.empty(n), np.empty(3 * n + 2)
         args = (sc.params, theta, y, r, H, u, nxt, diag)
-        kernel = laws.base._KERNELS[type(sc.params)]
-        entry = compiled_for(kernel, *args)
-        out[name] = {"dispatch_us": median_us(lambda: laws.law_step(*args), number, repeat),
-                     "compiled_us": median_us(lambda: entry(*args), number, repeat)}
+        kernels.law_step(*args)                     # compile the reference first
+        out[name] = {"c_binding_us": median_us(lambda: native_step(*args), number, repeat),
+                     "numba_us": median_us(lambda: kernels.law_step(*args), number, repeat)}
     return out
 
 

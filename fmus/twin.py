@@ -4,11 +4,11 @@
 generated plant FMU (:mod:`fmus.generate`) with the FMU's fixed-step RK4 at ``solver_step``,
 inputs held over each communication step, in torque mode (``input_mode = 0``) or
 velocity-servo mode (``input_mode = 1``). M, C, g, f and J come from the derived robot
-model (its numba kernels print the same operations as the FMU's C library) with the true
+model (its numba kernels, which the tests hold equal to the FMU's C kernels to the bit) with the true
 (a_d, a_k) of the physical parameters; the parameter names, defaults and checks come from
 the FMU's own variable table (``variables.toml``), so that the twin and the FMU cannot drift
 apart. The order of every sum and of the Cholesky solve is the C model's
-(``fmus/generate/plant_c.py``), so the two agree to rounding. :class:`Planar2RTwin` is the
+(``fmus/plant/model.c``), so the two agree to rounding. :class:`Planar2RTwin` is the
 twin of the bundled plant.
 """
 

@@ -27,6 +27,7 @@ import numpy as np
 from controller import laws
 from controller.rotations import quaternion, rotation_vector
 from robocosim.errors import ScenarioError
+from robocosim.names import identifier
 
 SAMPLES = 400
 PERIOD = 4.0
@@ -189,7 +190,7 @@ def scenario(model, robot_ref: str, plant_fmu: str, ports: str, options: InitOpt
     dynamic = ("" if not spec.adapts_dynamics else ", ahat_d = 0" if mismatch == 1.0 else
                f", ahat_d = {1.0 - mismatch:g} a_d (a positive-definite M_hat)")
     return {
-        "name": f"{model.name}_{spec.name}",
+        "name": scenario_name(model.name, spec.name),
         "description": (f"{spec.title} on the derived robot {model.name}: a circle of "
                         f"{radius:.4g} m, start {offset:.3g} m off it{turned}, a_k off by "
                         f"+-{100 * options.kinematic_error:g} %{dynamic}, rate "
@@ -201,3 +202,11 @@ def scenario(model, robot_ref: str, plant_fmu: str, ports: str, options: InitOpt
         "trajectory": trajectory,
         "initial": initial,
     }
+
+
+def scenario_name(robot: str, law: str) -> str:
+    """The scenario's name (it names the run folder): the robot's name as an identifier
+    (:func:`robocosim.names.identifier`; any name a description may give), then the law,
+    within the 100 characters of a plain name, starting with a letter or a digit."""
+    stem = identifier(robot).lstrip("_") or "robot"
+    return f"{stem[:99 - len(law)]}_{law}"
