@@ -54,8 +54,9 @@ def unsupported(scenario: Scenario, plant) -> str | None:
     wrapped = [name for name in ("_get", "_set", "_do")
                if not isinstance(getattr(plant, name, None), ctypes._CFuncPtr)]
     if wrapped:
-        return (f"the plant's {', '.join(wrapped)} are Python callables, not C functions "
-                "the block can call")
+        verb = "is a Python callable" if len(wrapped) == 1 else "are Python callables"
+        return (f"the plant's {', '.join(wrapped)} {verb}, not C functions the block can "
+                "call")
     if law_of(scenario.params) is None:
         return f"the law's parameters ({type(scenario.params).__name__}) have no C kernels"
     if backend.chosen() != "native":

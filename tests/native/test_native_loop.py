@@ -239,11 +239,21 @@ def test_plants_the_compiled_loop_cannot_run_are_named(test_fmus):
 def test_the_numba_kernels_asked_for_keep_the_per_step_loop(monkeypatch):
     from cosim.fmu.slave import CoSimPlant
 
+    from cosim import fmu
+    from fmus.bundled import ensure_bundled
+
     sc = api.load_scenario("controller1")
-    plant = CoSimPlant.__new__(CoSimPlant)
-    assert unsupported(sc, plant) is None
-    monkeypatch.setenv("ROBOCOSIM_KERNELS", "numba")
-    assert unsupported(sc, plant) == "ROBOCOSIM_KERNELS asks for the numba kernels"
+    plant = CoSimPlant(fmu.read_info(ensure_bundled("2.0")), ["tau1", "tau2"], ["q1", "q2"])
+    try:
+        assert unsupported(sc, plant) is None
+        monkeypatch.setenv("ROBOCOSIM_KERNELS", "numba")
+        assert unsupported(sc, plant) == "ROBOCOSIM_KERNELS asks for the numba kernels"
+        monkeypatch.delenv("ROBOCOSIM_KERNELS")
+        plant._do = lambda *args: 0                 # a call wrapped in Python
+        assert unsupported(sc, plant) == ("the plant's _do is a Python callable, not C "
+                                          "functions the block can call")
+    finally:
+        plant.close()
 
 
 @pytest.mark.parametrize("fmi3", [False, True], ids=["fmi2", "fmi3"])
