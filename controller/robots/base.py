@@ -44,6 +44,8 @@ class RobotModel:
         The derived folder (description.toml, model.toml).
     joint_kinds : tuple of str
         "revolute" (continuous joints included) or "prismatic" for each joint.
+    joint_limits : tuple of (lower, upper)
+        Each joint's range (rad or m; -inf, inf where the description gives none).
     """
 
     name: str
@@ -56,6 +58,7 @@ class RobotModel:
     pmap: ParameterMap = field(repr=False)
     folder: str | None = None
     joint_kinds: tuple[str, ...] = ()
+    joint_limits: tuple[tuple[float, float], ...] = ()
 
     def joint_kind(self, i: int) -> str:
         return self.joint_kinds[i] if self.joint_kinds else "revolute"

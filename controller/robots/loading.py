@@ -13,6 +13,7 @@ The model is built from the cache's tables, checked field by field
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from controller.robots import description
@@ -84,4 +85,15 @@ def model_of(entry: Path) -> RobotModel:
         ad_names=tuple(e["name"] for e in table["a_d"]),
         physical_defaults=physical, pmap=pmap, folder=str(entry),
         joint_kinds=tuple("prismatic" if j["type"] == "prismatic" else "revolute"
-                          for j in table["joints"]))
+                          for j in table["joints"]),
+        joint_limits=tuple(_range(source, j) for j in table["joints"]))
+
+
+def _range(source: str, joint: dict) -> tuple[float, float]:
+    """A joint's (lower, upper) from its model.toml entry, checked; (-inf, inf) if none."""
+    lower, upper = joint.get("lower", -math.inf), joint.get("upper", math.inf)
+    ok = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (lower, upper))
+    if not ok or not (lower <= upper) or math.isnan(lower) or math.isnan(upper):
+        description.fail(source, f"joints {joint.get('name')!r}", "expected numbers lower "
+                         f"<= upper, got {lower!r} and {upper!r}")
+    return float(lower), float(upper)

@@ -7,6 +7,11 @@
   value stays above half of sigma_min(J(q_c)) all along it (inverse kinematics by Newton
   steps, continued around the circle); one turn every ``PERIOD`` seconds. A task with an
   orientation holds the tip's orientation at q_c all along.
+- Joint ranges: where the description gives a joint's limits, q_c is drawn inside them (the
+  most central of the samples within ``NEAR_BEST`` of the best sigma_min), and
+  every configuration of the circle and the start stays inside them less ``LIMIT_MARGIN``
+  of the range at each end (a circle that leaves them is halved like one that nears a
+  singularity; a start that leaves them is refused).
 - The initial pose: the circle's start moved ``offset`` (default 3 cm, at most half the
   radius) outward, and for an orientation task turned ``TURN`` rad about the first base
   axis, solved for q by the same Newton steps.
@@ -34,6 +39,11 @@ PERIOD = 4.0
 SEED = 1
 TURN = 0.1
 NULL_GAIN = 1.0
+#: The part of a joint's range kept clear at each end by the circle and the start.
+LIMIT_MARGIN = 0.1
+#: With joint ranges, q_c is the most central of the samples within this ratio of the best
+#: sigma_min.
+NEAR_BEST = 0.9
 
 
 @dataclass(frozen=True)
@@ -45,11 +55,35 @@ class InitOptions:
     duration: float = 10.0
 
 
+def ranges(model) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) the circle and the start keep each joint in: its range (the
+    description's limits) less LIMIT_MARGIN of it at each end; -inf, inf without one."""
+    lower = np.full(model.n, -np.inf)
+    upper = np.full(model.n, np.inf)
+    for i, (lo, hi) in enumerate(model.joint_limits or ()):
+        if math.isfinite(lo) and math.isfinite(hi):
+            lower[i], upper[i] = lo + LIMIT_MARGIN * (hi - lo), hi - LIMIT_MARGIN * (hi - lo)
+    return lower, upper
+
+
+def inside(q, bounds) -> bool:
+    lower, upper = bounds
+    return bool(np.all(q >= lower) and np.all(q <= upper))
+
+
 def _sample_q(model, count: int, rng) -> np.ndarray:
     q = rng.uniform(-math.pi, math.pi, size=(count, model.n))
     for i in range(model.n):
         if model.joint_kind(i) == "prismatic":
             q[:, i] = rng.uniform(-0.5, 0.5, size=count)
+    lower, upper = ranges(model)
+    for i in np.flatnonzero(np.isfinite(lower) & np.isfinite(upper)):
+        # the same draws, mapped onto the joint's range (within [-half, half] if it overlaps)
+        half = 0.5 if model.joint_kind(i) == "prismatic" else math.pi
+        lo, hi = max(lower[i], -half), min(upper[i], half)
+        if lo > hi:
+            lo, hi = lower[i], upper[i]
+        q[:, i] = lo + (q[:, i] + half) / (2 * half) * (hi - lo)
     return q
 
 
@@ -96,10 +130,21 @@ def circle(model, a_k):
         raise ScenarioError(f"scenario init: the task of {model.name} has "
                             f"{model.m_pos} position component; a circle needs two")
     rng = np.random.default_rng(SEED)
+    bounds = ranges(model)
     qs = _sample_q(model, SAMPLES, rng)
-    scores = [_sigma_min(model, q, a_k) for q in qs]
+    scores = np.array([_sigma_min(model, q, a_k) for q in qs])
+    best = float(scores.max())
     q_c = qs[int(np.argmax(scores))]
-    best = max(scores)
+    lower, upper = bounds
+    ranged = np.isfinite(lower) & np.isfinite(upper)
+    if ranged.any():
+        # among the near-best (within NEAR_BEST of the largest sigma_min), the one nearest
+        # the middle of the ranges, so that the circle has room in every joint
+        lo, hi = lower[ranged], upper[ranged]
+        off = np.abs((qs[:, ranged] - 0.5 * (lo + hi)) / np.maximum(0.5 * (hi - lo), 1e-12))
+        near = np.flatnonzero(scores >= NEAR_BEST * best)
+        pick = near[int(np.argmin(off[near].max(axis=1)))]
+        q_c, best = qs[pick], float(scores[pick])
     center = model.fkine(q_c, a_k)
     R_c = model.rotation(q_c) if model.orientation else None
     radius = 0.15 * best
@@ -109,13 +154,15 @@ def circle(model, a_k):
             for x in _circle_points(center, radius):
                 q = solve(model, q, x, a_k, R_c)
                 path.append(q)
-            if min(_sigma_min(model, q, a_k) for q in path) >= 0.5 * best:
+            if (min(_sigma_min(model, q, a_k) for q in path) >= 0.5 * best
+                    and all(inside(q, bounds) for q in path)):
                 return q_c, center, radius, R_c, path
         except ScenarioError:
             pass
         radius *= 0.5
     raise ScenarioError(f"scenario init: no circle around f(q_c) of {model.name} stays away "
-                        "from singularities; expected a non-degenerate arm")
+                        "from singularities and inside the joints' ranges; expected a "
+                        "non-degenerate arm")
 
 
 def path_states(model, path, radius, a_k):
@@ -170,6 +217,14 @@ def scenario(model, robot_ref: str, plant_fmu: str, ports: str, options: InitOpt
     x0[0] += radius + offset
     R0 = _turn(R_c, TURN) if model.orientation else None
     q0 = solve(model, path[0], x0, a_k, R0)
+    lower, upper = ranges(model)
+    if not inside(q0, (lower, upper)):
+        bad = int(np.flatnonzero((q0 < lower) | (q0 > upper))[0])
+        raise ScenarioError(f"scenario init: the start pose puts joint "
+                            f"{model.joint_names[bad]} at {q0[bad]:.4g}, outside "
+                            f"[{lower[bad]:.4g}, {upper[bad]:.4g}] (its range less "
+                            f"{100 * LIMIT_MARGIN:g} % at each end); expected a smaller "
+                            "--offset")
     signs = np.array([1.0 if i % 2 == 0 else -1.0 for i in range(model.n_ak)])
     ahat_k = a_k * (1.0 + options.kinematic_error * signs)
     chosen = design.choose(spec, model, a_d, a_k, q0, path_states(model, path, radius, a_k),

@@ -57,7 +57,8 @@ def model_table(model: DerivedModel, digest: str) -> dict:
         "name": model.name,
         "digest": digest,
         "basis": model.basis,
-        "joints": [{"name": j, "type": chain.joint(j).type} for j in chain.active],
+        "joints": [{"name": j, "type": chain.joint(j).type,
+                    **_limits(chain.joint(j).limits)} for j in chain.active],
         "task": list(chain.task_names),
         "tip": chain.tip,
         "gravity": list(chain.gravity),
@@ -173,3 +174,8 @@ def _check_map(source: str, data: RobotData, pmap: ParameterMap) -> None:
             problems.append(f"{name} is {T.shape}, expected {(size, size)}")
     if problems:
         description.fail(source, "parameter_map", "; ".join(problems))
+
+
+def _limits(limits) -> dict:
+    """A joint's range in model.toml: ``lower`` and ``upper``, or nothing."""
+    return {} if limits is None else {"lower": float(limits[0]), "upper": float(limits[1])}

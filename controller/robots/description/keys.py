@@ -106,6 +106,9 @@ JOINT: tuple[Key, ...] = (
         "(structure)", "rad", default=[0.0, 0.0, 0.0]),
     Key("axis", Numbers(3), "the joint axis in the joint frame (structure; normalised)",
         default=[1.0, 0.0, 0.0]),
+    Key("limits", Numbers(2), "the range [lower, upper] of a revolute or prismatic joint "
+        "(a URDF's <limit lower upper>); scenario init keeps its circle and start inside it",
+        "rad or m", default=None, default_text="none: no range"),
 )
 
 LINK: tuple[Key, ...] = (

@@ -65,6 +65,7 @@ class Joint:
     axis: Vector3
     scale: Slot = None
     mimic: tuple[str, float, float] | None = None   # (leader joint, multiplier, offset)
+    limits: tuple[float, float] | None = None       # (lower, upper) of q, rad or m
 
     @property
     def movable(self) -> bool:

@@ -96,8 +96,15 @@ def joint(table: ParameterTable, raw: RawJoint) -> Joint:
         named = identifier(f"{raw.name}_scale")
         scale = table.slot(named if named in table.named else 1.0, named, "scale",
                            f"joint {raw.name} axis scale")
+    limits = None
+    if raw.limits is not None and raw.type in ("revolute", "prismatic"):
+        lower, upper = (float(v) for v in raw.limits)
+        if not (lower <= upper and max(abs(lower), abs(upper)) <= LIMITS["length"]):
+            fail(table.source, f"joint {raw.name} limits", f"expected lower <= upper, each "
+                 f"within +-{LIMITS['length']:g}, got [{lower!r}, {upper!r}]")
+        limits = (lower, upper)
     return Joint(raw.name, raw.type, raw.parent, raw.child, origin, tuple(raw.rpy), unit,
-                 scale)
+                 scale, limits=limits)
 
 
 def massless(raw: RawInertial) -> bool:

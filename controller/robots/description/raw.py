@@ -36,6 +36,7 @@ class RawJoint:
     rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
     axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
     mimic: tuple[str, float, float] | None = None   # (leader joint, multiplier, offset)
+    limits: tuple[float, float] | None = None       # (lower, upper), rad or m
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,7 @@ def as_table(chain: Chain) -> dict:
     data["joint"] = [{
         "name": j.name, "type": j.type, "parent": j.parent, "child": j.child,
         "origin": _slots(j.origin), "rpy": list(j.rpy), "axis": list(j.axis),
+        **({"limits": list(j.limits)} if j.limits is not None else {}),
     } for j in chain.joints]
     data["link"] = []
     for link in chain.links:

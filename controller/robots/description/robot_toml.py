@@ -55,7 +55,8 @@ def inline_chain(source: str, data: Mapping) -> tuple[list[RawLink], list[RawJoi
         name = declared(JOINT, "name").read(row, f, f"joint[{i}].")
         v = {k.name: k.read(row, f, f"joint {name}.") for k in JOINT}
         joints.append(RawJoint(name, v["type"], v["parent"], v["child"], tuple(v["origin"]),
-                               tuple(v["rpy"]), tuple(v["axis"])))
+                               tuple(v["rpy"]), tuple(v["axis"]),
+                               limits=None if v["limits"] is None else tuple(v["limits"])))
     links = []
     for i, row in enumerate(data.get("link", [])):
         name = declared(LINK, "name").read(row, f, f"link[{i}].")

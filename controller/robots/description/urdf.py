@@ -5,8 +5,9 @@ file of at most :data:`MAX_BYTES`) and parsed by :func:`robocosim.bounded.parse_
 (defusedxml: no DTD, no entity, nothing fetched; at most :data:`MAX_ELEMENTS` elements
 nested at most :data:`MAX_DEPTH` deep). Only what the dynamics needs is read: ``<link>``
 with its ``<inertial>`` (origin xyz and rpy, mass, inertia), ``<joint>`` with its type,
-parent, child, origin, axis and ``<mimic>``. Visual, collision, limit, dynamics and
-transmission elements are ignored; so are URDF joint limits.
+parent, child, origin, axis, ``<mimic>`` and the ``lower`` and ``upper`` of ``<limit>``
+(a revolute or prismatic joint's range; both 0, or missing, is no range). Visual, collision,
+dynamics and transmission elements, and a limit's effort and velocity, are ignored.
 """
 
 from __future__ import annotations
@@ -122,7 +123,14 @@ def _joint(source: str, element) -> RawJoint:
                                 mimic_element.get("multiplier"), 1, 1.0)
         (offset,) = _floats(source, f"{where} mimic offset", mimic_element.get("offset"), 1)
         mimic = (name_of(source, f"{where} mimic joint", leader), multiplier, offset)
+    limits = None
+    limit_element = element.find("limit")
+    if limit_element is not None and element.get("type") in ("revolute", "prismatic"):
+        (lower,) = _floats(source, f"{where} limit lower", limit_element.get("lower"), 1)
+        (upper,) = _floats(source, f"{where} limit upper", limit_element.get("upper"), 1)
+        if (lower, upper) != (0.0, 0.0):
+            limits = (lower, upper)
     return RawJoint(name, element.get("type", ""),
                     name_of(source, f"{where} parent", parent.get("link")),
                     name_of(source, f"{where} child", child.get("link")),
-                    xyz, rpy, axis, mimic)
+                    xyz, rpy, axis, mimic, limits)

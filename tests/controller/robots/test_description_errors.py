@@ -266,3 +266,29 @@ def test_a_robot_toml_one_byte_over_the_size_limit_is_refused(tmp_path):
     with pytest.raises(DescriptionError, match=rf"robot.toml: file: {urdf.MAX_BYTES + 1} "
                                                rf"bytes; expected at most {urdf.MAX_BYTES}"):
         description.read(path)
+
+
+def _limited(lower: str, upper: str) -> str:
+    limited = joint("j2", "a", "b").replace(
+        "</joint>", f'<limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/></joint>')
+    return two_link_arm(joints=[joint("j1", "base", "a", xyz="0 0 0"), limited,
+                                joint("tip_fix", "b", "tip", kind="fixed")])
+
+
+def test_a_joints_limits_are_read_and_kept_in_the_resolved_description(tmp_path):
+    chain = read(tmp_path, _limited("-0.5", "1.25"))
+    assert chain.joint("j2").limits == (-0.5, 1.25) and chain.joint("j1").limits is None
+    from controller.robots.description import resolved
+    again = tmp_path / "resolved.toml"
+    again.write_text(resolved.to_toml(chain))
+    assert description.read(again).joint("j2").limits == (-0.5, 1.25)
+
+
+@pytest.mark.parametrize("lower, upper, problem", [
+    ("nan", "1", "joint j2 limit lower: expected 1 finite numbers"),
+    ("0", "inf", "joint j2 limit upper: expected 1 finite numbers"),
+    ("1", "-1", "joint j2 limits: expected lower <= upper"),
+    ("-2e3", "1", "joint j2 limits: expected lower <= upper, each within +-1000"),
+])
+def test_bad_joint_limits_are_refused_naming_the_joint(lower, upper, problem, tmp_path):
+    assert problem in refused(tmp_path, _limited(lower, upper))

@@ -29,6 +29,7 @@ from cosim.cli import main
 from cosim.plant.derived import export
 from cosim.scenario import load
 from robocosim.errors import DescriptionError
+from robocosim.runfolder import RunFolder
 from tests.controller.robots.arms import URDFS, example_robot
 
 LAWS = sorted(laws.LAWS)
@@ -225,3 +226,24 @@ def test_random_arms_converge_or_are_refused_with_a_reason(arm, tmp_path_factory
             continue
         ok, start, tail, status = judged(out, base / f"{law}.run")
         assert ok, (law, status, start, tail, text)
+
+
+def test_the_circle_and_the_start_keep_inside_the_joints_ranges(tmp_path):
+    """The textbook arm with both joints given narrow ranges (the unconstrained choice,
+    q_c = (-2.12, -1.49) rad, lies outside them): the circle and the start stay inside the
+    ranges less 10 % at each end, and the run, judged from its time series, converges with q
+    inside the ranges all along."""
+    text = (URDFS / "textbook_2r.urdf").read_text(encoding="utf-8")
+    text = text.replace('<limit lower="-3.14" upper="3.14"', '<limit lower="0.2" upper="1.4"', 1)
+    text = text.replace('<limit lower="-3.14" upper="3.14"', '<limit lower="0.6" upper="2.2"', 1)
+    path = tmp_path / "limited.urdf"
+    path.write_text(text, encoding="utf-8")
+    folder = export(description.read(path, Options(task=("x", "y"))), tmp_path / "arm")
+    init(folder, "controller1", tmp_path / "s.toml")
+    sc = load(tmp_path / "s.toml")
+    assert 0.32 <= sc.q0[0] <= 1.28 and 0.76 <= sc.q0[1] <= 2.04
+    ok, start, tail, status = judged(tmp_path / "s.toml", tmp_path / "run")
+    assert ok, (status, start, tail)
+    series = RunFolder(tmp_path / "run").timeseries()
+    assert series["q1"].between(0.2, 1.4).all() and series["q2"].between(0.6, 2.2).all()
+
