@@ -35,6 +35,8 @@ from cosim.fmu.logger import MessageLog
 
 #: How long the worker may take to exit after a close or a crash (s).
 EXIT_TIMEOUT = 10.0
+#: Longest wait for a new worker process to import what it needs (s).
+STARTUP_TIMEOUT = 120.0
 #: Longest wait for one call by default (s): plant.step_timeout_s.
 DEFAULT_TIMEOUT = 60.0
 
@@ -94,6 +96,17 @@ class Worker:
         finally:
             child.close()
         self.conn = Connection(parent.detach())
+        self._started = False
+
+    def _wait_until_ready(self) -> None:
+        """The worker's READY, within STARTUP_TIMEOUT (its imports are not a call's time)."""
+        self._started = True
+        try:
+            if self.conn.poll(STARTUP_TIMEOUT) and self.conn.recv_bytes() == proto.READY:
+                return
+        except (EOFError, OSError):
+            pass
+        raise self._crashed("the worker's start", None)
 
     @property
     def alive(self) -> bool:
@@ -106,6 +119,8 @@ class Worker:
         ``what`` (the FMI function under way) and ``time`` name the call in a crash message;
         the reply must come within ``calls`` times the timeout, or the worker is killed.
         """
+        if not self._started:
+            self._wait_until_ready()
         limit = self.timeout * calls
         deadline = monotonic() + limit
         try:

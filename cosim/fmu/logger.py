@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
+import ctypes
 from collections import deque
-from ctypes import byref
 from typing import IO
 
 import fmpy
 from fmpy import fmi2
-from fmpy.logging import addLoggerProxy
 
 STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
@@ -16,6 +15,11 @@ STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 #: ctypes frees a callback when its Python object dies; an FMU that calls it afterwards
 #: crashes the host far from the cause. Owners remove theirs only after fmiXFreeInstance.
 _ALIVE: dict[int, object] = {}
+
+
+#: rc_log_sink: (user, instance name, status, category, formatted message).
+_SINK = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p,
+                         ctypes.c_char_p)
 
 
 def _label(status: int) -> str:
@@ -120,18 +124,33 @@ class MessageLog:
         return None
 
 
-def fmi2_callbacks(owner: object, log: MessageLog) -> fmi2.fmi2CallbackFunctions:
-    """An fmi2CallbackFunctions whose logger writes to ``log`` (variadic args formatted)."""
+class _Route(ctypes.Structure):
+    """controller/native/c/fmilog.c's rc_log_route: one instance's sink."""
 
-    def logger(env, instance_name, status, category, message):
+    _fields_ = [("sink", _SINK), ("user", ctypes.c_void_p)]
+
+
+def fmi2_callbacks(owner: object, log: MessageLog) -> fmi2.fmi2CallbackFunctions:
+    """An fmi2CallbackFunctions whose logger writes to ``log`` (variadic args formatted).
+
+    The logger is ``rc_fmi2_log`` of robocosim's C library, routed by this instance's
+    componentEnvironment to its own sink. fmpy's ``addLoggerProxy`` is not used: it keeps
+    one logger for the whole process, so it would send every FMU's messages to the last
+    instance registered, and, once that instance is released, to a freed callback (which
+    crashed a later fmpy.simulate_fmu in the same process).
+    """
+    from controller.native.library import library
+
+    def sink(user, instance_name, status, category, message):
         log.add(status, category, message)
 
+    route = _Route(_SINK(sink), None)
     callbacks = fmi2.fmi2CallbackFunctions()
-    callbacks.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
+    callbacks.logger = ctypes.cast(library().rc_fmi2_log, fmi2.fmi2CallbackLoggerTYPE)
     callbacks.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
     callbacks.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmpy.free)
-    addLoggerProxy(byref(callbacks))
-    _ALIVE[id(owner)] = callbacks
+    callbacks.componentEnvironment = ctypes.cast(ctypes.pointer(route), ctypes.c_void_p)
+    _ALIVE[id(owner)] = (callbacks, route)
     return callbacks
 
 

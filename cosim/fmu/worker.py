@@ -29,6 +29,9 @@ import numpy as np
 
 STEP, READ, CONTROL = b"S", b"R", b"C"
 OUTPUTS, RESULT, ERROR, LOG = b"Y", b"P", b"E", b"L"
+#: Sent once, when the worker has imported what it needs: the first call's timeout starts
+#: after it, so that a slow start of Python is not taken for a hanging FMU.
+READY = b"O"
 STEP_HEADER = struct.Struct("<dd")
 
 
@@ -64,8 +67,11 @@ class Worker:
     def __init__(self, conn: Connection):
         from cosim.fmu.logger import MessageLog
 
+        from controller.native.library import library
+
         self.conn, self.plant = conn, None
         self.log = MessageLog(sink=_Forward(conn))
+        library()                # the FMI 2.0 logger's routing (cosim.fmu.logger) is there
 
     def open(self, spec: dict):
         from cosim.fmu.interfaces import open_in_process
@@ -155,7 +161,9 @@ def main(argv: list[str]) -> int:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _die_with_parent()
     conn = Connection(int(argv[0]))
-    Worker(conn).serve()
+    worker = Worker(conn)
+    conn.send_bytes(READY)
+    worker.serve()
     return 0
 
 
