@@ -39,11 +39,14 @@ from fmus.build import build_fmu
 from fmus.bundled import bundled_model_dir
 from fmus.controller import ControllerSpec, build_controller
 from fmus.controller.table import measurement_names, reference_names
+from robocosim import outdir
 from robocosim.errors import ScenarioError
 
 __all__ = ["Exported", "controller_spec", "export", "initial_outputs"]
 
 CONTROLLER, PLANT = "controller", "plant"
+#: The marker file of an export folder (robocosim.outdir), listing what it wrote.
+EXPORT_MARKER = ".robocosim-export"
 SIGNALS_IN = ("q", "qd", "x", "xd")
 
 
@@ -197,17 +200,24 @@ def export(scenario: Scenario, out: str | Path, fmi_version: str = "2.0",
     ScenarioError, PortMapError, BuildError
         The scenario's plant cannot be exported, or an FMU cannot be built.
     """
-    out = Path(out)
-    setup = plant_setup.prepare(scenario)
-    out.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix="robocosim-export-") as tmp:
-        built_c = build_controller(controller_spec(scenario, reference_inputs, setup),
-                                   Path(tmp), fmi_version, windows_binary=True)
-        built_p = _plant_fmu(scenario, setup, Path(tmp) / PLANT, fmi_version)
-        controller = publish(built_c, out / f"{CONTROLLER}.fmu")
-        plant = publish(built_p, out / f"{PLANT}.fmu")
-    system = system_of(scenario, setup, fmu_access.read_info(controller),
-                       fmu_access.read_info(plant))
-    ssp = write_ssp(system, {f"resources/{CONTROLLER}.fmu": controller,
-                             f"resources/{PLANT}.fmu": plant}, out / "system.ssp")
-    return Exported(controller, plant, ssp)
+    try:
+        # refused before the build (nothing written), claimed after it (robocosim.outdir:
+        # a new or empty folder, or one an earlier export wrote; files replaced by a rename)
+        outdir.check(out, EXPORT_MARKER, "an export")
+        setup = plant_setup.prepare(scenario)
+        with tempfile.TemporaryDirectory(prefix="robocosim-export-") as tmp:
+            built_c = build_controller(controller_spec(scenario, reference_inputs, setup),
+                                       Path(tmp), fmi_version, windows_binary=True)
+            built_p = _plant_fmu(scenario, setup, Path(tmp) / PLANT, fmi_version)
+            controller = publish(built_c, Path(tmp) / f"{CONTROLLER}.fmu")
+            plant = publish(built_p, Path(tmp) / f"{PLANT}.fmu")
+            system = system_of(scenario, setup, fmu_access.read_info(controller),
+                               fmu_access.read_info(plant))
+            ssp = write_ssp(system, {f"resources/{CONTROLLER}.fmu": controller,
+                                     f"resources/{PLANT}.fmu": plant}, Path(tmp) / "system.ssp")
+            target = outdir.claim(out, EXPORT_MARKER, "an export")
+            written = [target.copy(path.name, path) for path in (controller, plant, ssp)]
+            target.finish("an export")
+    except outdir.OutputError as exc:
+        raise ScenarioError(str(exc)) from None
+    return Exported(*written)
