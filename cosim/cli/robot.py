@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from robocosim.errors import DescriptionError
 
@@ -106,9 +107,12 @@ def run_derive(args) -> int:
 
 
 def show_lines(folder) -> list[str]:
+    from controller import robots
     from controller.robots.derive import store
 
-    t = store.read_table(folder)
+    # through the checked path: the folder's model.toml must be what its description
+    # derives; what is shown is the cache's table, checked field by field
+    t = store.read_table(Path(robots.load(folder).folder))
     joints = ", ".join(f"{j['name']} ({j['type']})" for j in t["joints"])
     lines = [f"robot {t['name']} (digest {t['digest']}): {len(t['joints'])} joints {joints}",
              f"  task: the origin of {t['tip']}, components {', '.join(t['task'])} of the base "

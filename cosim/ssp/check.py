@@ -10,6 +10,8 @@ have its type. Every failure is an :class:`~robocosim.errors.SspError` naming th
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 from cosim import fmu as fmu_access
@@ -114,17 +116,27 @@ def _typed(p: Parameter, var, info: FmuInfo, component: str):
         raise SspError(f"{where}: expected an ssv:{_ssp_type(var)} value ({info.name} "
                        f"declares {p.name} as {var.type}), got ssv:{p.type}")
     text = str(p.value).strip()
+    number = None
     try:
         if p.type == "Real":
-            return float(text)
-        if p.type == "Integer":
-            return int(text)
-        if p.type == "Boolean" and text in ("true", "false", "1", "0"):
-            return text in ("true", "1")
-        if p.type == "String":
-            return text
+            number = float(text)
+        elif p.type == "Integer":
+            number = int(text)
     except ValueError:
         pass
+    if p.type == "Real" and number is not None:
+        if not math.isfinite(number):
+            raise SspError(f"{where}: value {text!r}: expected a finite Real")
+        return number
+    if p.type == "Integer" and number is not None:
+        if not -2**31 <= number < 2**31:        # fmi2Integer, FMI 3.0's Int32: 32 bits
+            raise SspError(f"{where}: value {text!r} does not fit a 32-bit Integer "
+                           f"(expected -2147483648 to 2147483647)")
+        return number
+    if p.type == "Boolean" and text in ("true", "false", "1", "0"):
+        return text in ("true", "1")
+    if p.type == "String":
+        return text
     raise SspError(f"{where}: value {text!r} is not a valid {p.type}")
 
 

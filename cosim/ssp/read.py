@@ -10,6 +10,9 @@ is an :class:`~robocosim.errors.SspError` naming it.
 
 from __future__ import annotations
 
+import os
+import stat
+
 import zipfile
 from pathlib import Path, PurePosixPath
 
@@ -131,6 +134,25 @@ def parameter_set(root, where: str) -> tuple[Parameter, ...]:
     return tuple(out)
 
 
+def _member(folder: Path, source: str, where: str) -> Path:
+    """The archive member a reference names: a relative path of the archive (no ``..``, not
+    absolute, no URI) that is a regular file in the extracted folder; else SspError."""
+    path = PurePosixPath(source)
+    if (path.is_absolute() or ".." in path.parts or ":" in source or "\\" in source
+            or not path.parts):
+        _fail(where, f"parameter binding source {source!r}: expected a file of the archive "
+                     "(a relative path inside it)")
+    target = folder.joinpath(*path.parts)
+    try:
+        info = os.lstat(target)
+    except OSError:
+        _fail(where, f"parameter binding source {source!r}: the archive has no such file")
+    if not stat.S_ISREG(info.st_mode):
+        _fail(where, f"parameter binding source {source!r}: expected a regular file of the "
+                     "archive")
+    return target
+
+
 def _bindings(node, folder: Path, where: str) -> tuple[Parameter, ...]:
     out: list[Parameter] = []
     for binding in node.iter(f"{{{SSD}}}ParameterBinding"):
@@ -138,7 +160,7 @@ def _bindings(node, folder: Path, where: str) -> tuple[Parameter, ...]:
         if source:
             if binding.get("prefix"):
                 _fail(where, f"parameter binding {source!r}: a prefix is not supported")
-            out += parameter_set(_parse(folder / PurePosixPath(source), source), source)
+            out += parameter_set(_parse(_member(folder, source, where), source), source)
         else:
             inline = binding.find(f"{{{SSD}}}ParameterValues/{{{SSV}}}ParameterSet")
             if inline is not None:

@@ -126,3 +126,25 @@ def test_a_bare_name_is_a_bundled_robot_and_a_path_is_a_folder(derived_dir, tmp_
     assert sc.model.name == "vertical_2r"
     with pytest.raises(ScenarioError, match=r"for the folder .*mine, write \"./mine\""):
         loads(text.format(robot="mine", ahat_k="[1]"), "s.toml", tmp_path)
+
+
+@pytest.mark.parametrize("edit, code", [
+    (lambda text: "\n".join(l for l in text.splitlines() if not l.startswith("digest")), 0),
+    (lambda text: text.replace('type = "revolute"', 'type = "prismatic"', 1), 2),
+])
+def test_show_reads_the_folder_through_the_checked_path(edit, code, derived_dir, tmp_path,
+                                                       capsys):
+    """A model.toml missing a key the cache's has (its digest) shows the cache's checked
+    table; one that says something else than its description is refused in one line."""
+    import shutil
+
+    folder = tmp_path / "copy"
+    shutil.copytree(derived_dir, folder)
+    model = folder / "model.toml"
+    model.write_text(edit(model.read_text(encoding="utf-8")), encoding="utf-8")
+    capsys.readouterr()
+    assert main(["robot", "show", str(folder)]) == code
+    out, err = capsys.readouterr()
+    assert "Traceback" not in err
+    assert ("digest" in out) if code == 0 else ("does not match what its description.toml "
+                                                "derives" in err and err.count("\n") == 1)

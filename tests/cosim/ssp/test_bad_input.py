@@ -110,6 +110,15 @@ def test_undeclared_dependencies_count_as_feedthrough(exported, tmp_path):
     ('<ssv:Parameter name="projection.enabled">\n      <ssv:Integer value="0" />',
      '<ssv:Parameter name="projection.enabled">\n      <ssv:Boolean value="false" />',
      r"parameter 'projection.enabled' .*: expected an ssv:Integer value"),
+    ('<ssv:Parameter name="projection.enabled">\n      <ssv:Integer value="0" />',
+     '<ssv:Parameter name="projection.enabled">\n      <ssv:Integer value="18446744073709551616" />',
+     r"parameter 'projection.enabled' .*: value '18446744073709551616' does not fit a 32-bit "
+     r"Integer"),
+    ('<ssv:Parameter name="projection.enabled">\n      <ssv:Integer value="0" />',
+     '<ssv:Parameter name="projection.enabled">\n      <ssv:Integer value="2147483648" />',
+     r"does not fit a 32-bit Integer \(expected -2147483648 to 2147483647\)"),
+    ('<ssv:Real value="10.0" unit="1/s" />', '<ssv:Real value="nan" unit="1/s" />',
+     r"parameter 'alpha' of component 'controller' .*: value 'nan': expected a finite Real"),
 ])
 def test_a_parameter_value_of_the_wrong_type_is_named(old, new, message, exported, tmp_path):
     ssp = rewrite_ssp(exported().system, tmp_path / "x.ssp",
@@ -143,3 +152,19 @@ def test_options_of_the_other_kind_of_run_are_refused(capsys):
     assert capsys.readouterr().err == ("error: --step and --stop-time apply to SSP systems; "
                                        "for a scenario use --set step=... or --set "
                                        "duration=...\n")
+
+
+@pytest.mark.parametrize("source, problem", [
+    ("/etc/passwd", "expected a file of the archive"),
+    ("../../../../../../../../etc/passwd", "expected a file of the archive"),
+    ("file:///etc/passwd", "expected a file of the archive"),
+    ("resources/missing.ssv", "the archive has no such file"),
+    ("resources", "expected a regular file of the archive"),
+])
+def test_a_binding_source_outside_the_archive_is_refused_unread(source, problem, exported,
+                                                               tmp_path):
+    """An SSV reference resolves to a member of the archive or is refused: nothing outside
+    it is opened (/etc/passwd, a path climbing out with ../)."""
+    ssp = rewrite_ssp(exported().system, tmp_path / "x.ssp",
+                      {SSD: ('source="resources/controller.ssv"', f'source="{source}"')})
+    refused(ssp, re.escape(f"parameter binding source {source!r}: {problem}"), tmp_path)
