@@ -10,8 +10,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                        description="Run every member of a sweep file (grid and seeded random "
                                    "variations of scenario keys, see docs/sweep-keys.md) into "
                                    "OUT/runs/<member>/, write OUT/results.parquet and "
-                                   "OUT/results.csv and the report OUT/report.html. Members "
-                                   "finished by an earlier run into OUT are skipped.")
+                                   "OUT/results.csv and the report OUT/report.html (with "
+                                   "--record summary: the rows only, no member folder). "
+                                   "Members finished by an earlier run into OUT are skipped.")
     p.add_argument("sweep", help="bundled sweep name (e.g. paper_sensitivity) or a .toml file")
     p.add_argument("--out", metavar="DIR", help="sweep folder (default runs/NAME)")
     p.add_argument("--scheduler", metavar="ADDRESS",
@@ -20,6 +21,11 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--workers", metavar="N", type=int,
                    help="worker processes of the local cluster (default: one per core; 0: "
                         "run in this process without Dask)")
+    p.add_argument("--record", metavar="MODE",
+                   help='what each member leaves: "folders" (its run folder OUT/runs/MEMBER/ '
+                        'and its row) or "summary" (its row of OUT/results.parquet only, for '
+                        'sweeps of 10^5 members); default: the sweep file\'s record key, '
+                        'else "folders"')
     p.add_argument("--no-report", action="store_true", help="do not write OUT/report.html")
     p.add_argument("--run-reports", action="store_true",
                    help="also write each member's own report.html (about 5 MB each)")
@@ -38,6 +44,19 @@ def _cluster(args):
     if args.workers is not None and args.workers < 0:
         raise SweepError(f"--workers: expected an integer >= 0, got {args.workers}")
     return Cluster(workers=args.workers, scheduler=args.scheduler)
+
+
+def _record(args) -> str | None:
+    from cosim.sweep.definition import RECORDS
+    from robocosim.errors import SweepError
+
+    if args.record is not None and args.record not in RECORDS:
+        raise SweepError(f"--record: unknown {args.record!r}; expected one of "
+                         + ", ".join(f'"{r}"' for r in RECORDS))
+    if args.record == "summary" and args.run_reports:
+        raise SweepError("--run-reports: a report per member needs its run folder; expected "
+                         "--record folders (summary writes no member folder)")
+    return args.record
 
 
 def summary(result, cluster) -> str:
@@ -75,12 +94,14 @@ def run(args) -> int:
     from cosim.sweep.runner import run_sweep
 
     cluster = _cluster(args)
+    record = _record(args)
     definition = sweeps.load(args.sweep)
     out = Path(args.out) if args.out else Path("runs") / definition.name
     from reports import write_run_report
 
     result = run_sweep(definition, out, cluster, progress=not args.quiet,
-                       after_run=write_run_report if args.run_reports else None)
+                       after_run=write_run_report if args.run_reports else None,
+                       record=record)
     if not args.no_report:
         from reports.sweep_report import write_report
 

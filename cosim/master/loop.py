@@ -30,7 +30,7 @@ from cosim.master import layout, native_loop, pacing
 from controller.laws.base import sizes_of
 from cosim.master.limits import task_error_limit
 from cosim.master.metrics import MetricsAccumulator
-from cosim.master.recorder import Recorder
+from cosim.master.recorder import NullRecorder, Recorder
 from cosim.master.watch import RunWatch
 from cosim.plant import setup as plant_setup
 from cosim.scenario import Scenario
@@ -249,8 +249,8 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
             watch.started()
             with open(folder / "fmu.log", "w", encoding="utf-8") as log_file:
                 log.attach(log_file, FMU_LOG_CHARS)
-                metrics = _simulate(scenario, setup, plant, folder, cols, progress,
-                                    watch.rows)
+                recorder = Recorder(folder / "timeseries", cols, BLOCK_ROWS)
+                metrics = _simulate(scenario, setup, plant, recorder, progress, watch.rows)
                 log.sink = None
         finally:
             plant.close()
@@ -261,8 +261,41 @@ def run(scenario: Scenario, out: str | Path, *, progress: bool = True) -> RunRes
     return RunResult(folder, metrics)
 
 
-def _simulate(scenario, setup, plant, folder, cols, progress, on_flush) -> dict:
-    recorder = Recorder(folder / "timeseries", cols, BLOCK_ROWS)
+def run_metrics(scenario: Scenario) -> dict:
+    """Run ``scenario`` for its metrics alone, with no run folder: nothing is written.
+
+    The loop of :func:`run` (the compiled one where it applies) and the same
+    :class:`MetricsAccumulator`, with a recorder that keeps nothing: the dict is the
+    metrics.json :func:`run` writes for the same scenario, to the bit, but for ``wall_s``.
+    For sweeps of many members (cosim.sweep, ``record = "summary"``). Raises as :func:`run`
+    does for bad input found before the run starts (no disk budget: nothing is recorded);
+    once it has started, what goes wrong is the status and message. No watcher process: a
+    crash of the FMU's binary kills this process, and its caller tells it (a sweep: the
+    member's KilledWorker).
+    """
+    setup = plant_setup.prepare(scenario)
+    cols = columns(scenario)
+    if pacing.Pacing.of(scenario) is not None:
+        cols.update(pacing.COLUMNS)
+        pacing.check(scenario)
+    wall0 = time.perf_counter()
+    plant = fmu_access.open_plant(setup.info, setup.inputs, setup.outputs, setup.parameters,
+                                  start_time=scenario.start_time, log=fmu_access.MessageLog(),
+                                  interface=setup.interface, isolate=setup.isolate,
+                                  timeout=setup.step_timeout)
+    try:
+        plant.read()
+        ys, yo = setup.ports.output_scaling()
+        plant_setup.check_initial_state(scenario, setup, ys * plant.y + yo)
+        metrics = _simulate(scenario, setup, plant, NullRecorder(cols, BLOCK_ROWS), False,
+                            None)
+    finally:
+        plant.close()
+    metrics["wall_s"] = time.perf_counter() - wall0
+    return metrics
+
+
+def _simulate(scenario, setup, plant, recorder, progress, on_flush) -> dict:
     acc = MetricsAccumulator(layout.layout(sizes_of(scenario.model), scenario.theta0.size),
                              scenario.data["error_window"], scenario.law.command == "torque")
     if native_loop.unsupported(scenario, plant) is None:

@@ -5,6 +5,7 @@ whatever accumulated in the last ``flush_seconds``) becomes one Parquet file
 ``timeseries/part-NNNNNN.parquet``, written under a hidden name and renamed into place, so
 that a run killed at any moment leaves only complete files. The folder reads back in one
 line: ``pandas.read_parquet(run / "timeseries")``. Memory stays flat however long the run.
+:class:`NullRecorder` has the same block and drops its rows (a run for its metrics alone).
 """
 
 from __future__ import annotations
@@ -55,3 +56,19 @@ class Recorder:
         os.replace(hidden, final)
         self.parts += 1
         self.rows_written += rows
+
+
+class NullRecorder:
+    """A recorder that keeps nothing: the block the loop fills, and a flush that drops its
+    rows (cosim.master.loop.run_metrics: the metrics are taken from the block first)."""
+
+    def __init__(self, columns: dict[str, str], rows: int = 8192):
+        self.columns = list(columns)
+        self.block = np.zeros((rows, len(columns)))
+        self.parts = 0
+        self.rows_written = 0
+
+    def flush(self, rows: int) -> None:
+        """Count the first ``rows`` rows of the block as recorded; write nothing."""
+        if rows > 0:
+            self.rows_written += rows

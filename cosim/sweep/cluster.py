@@ -7,7 +7,9 @@ one member at a time per process, whatever the thread count).
 A crash of an FMU's binary kills the worker process running it. The local cluster's scheduler
 therefore hands each worker one member at a time (``worker-saturation`` 1.0: no member waits
 in a worker's queue, where its death would take it down too) and gives a member whose worker
-died one more try (``allowed-failures`` 1); after that the member is a failed row.
+died one more try (``allowed-failures`` 1); after that the member is a failed row. Its
+workers do not profile themselves (:data:`SCHEDULER_CONFIG`; on a cluster of your own, the
+preload :mod:`cosim.sweep.preload` stops the profiler of each worker).
 """
 
 from __future__ import annotations
@@ -20,9 +22,12 @@ from typing import Any, Iterator
 
 from robocosim.errors import ClusterError
 
-#: Scheduler settings of the local cluster (see the module docstring).
+#: Settings of the local cluster (see the module docstring); its workers' statistical
+#: profiler is off: its history (call trees over the last hour) grows by some 20 kB per
+#: member, and its sampling every 10 ms takes a share of the cores.
 SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0,
-                    "distributed.scheduler.allowed-failures": 1}
+                    "distributed.scheduler.allowed-failures": 1,
+                    "distributed.worker.profile.enabled": False}
 
 
 @dataclass(frozen=True)
@@ -104,3 +109,14 @@ def client_for(cluster: Cluster, tasks: int) -> Iterator[Any]:
         raise ClusterError(f"could not start a local Dask cluster: {exc}") from None
     with local, Client(local) as client:
         yield client
+
+
+def lost_message(exc: Exception) -> str:
+    """The message of a member whose Dask task failed (its worker died, most often)."""
+    name = type(exc).__name__
+    text = f"the Dask task failed: {name}: {exc}"
+    if name == "KilledWorker":
+        text += ("; the worker process died while running this member (a crash of the FMU's "
+                 "binary kills it: plant.isolate = true, or the default auto for an FMU "
+                 "robocosim did not build, runs the FMU in a process of its own)")
+    return text

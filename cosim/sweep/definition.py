@@ -7,6 +7,8 @@ A sweep file (TOML; the bundled ones are in ``cosim/sweep/bundled/``)::
     base = "controller1"                  a bundled scenario name, or a .toml path relative
                                           to the sweep file; or several, each getting every
     bases = ["controller1", "transpose_jacobian"]       variation below (not both keys)
+    record = "summary"                    ["folders"]: a run folder per member and its row;
+                                          "summary": the row alone (cosim.sweep.summary)
 
     [set]                                 overrides of every member (dotted scenario keys)
     duration = 4.0
@@ -57,6 +59,8 @@ from robocosim.keys import Key, Number, PlainName, Strings, Table, Text, read_al
 from robocosim.tomlio import load_toml, locate_toml
 
 BUNDLED_DIR = Path(__file__).resolve().parent / "bundled"
+#: What a member leaves (the ``record`` key): its run folder and row, or its row alone.
+RECORDS = ("folders", "summary")
 #: Top-level keys of a sweep file (docs/sweep-keys.md).
 TOP = (
     Key("name", PlainName(), "the sweep's name; names the default folder runs/NAME (write "
@@ -72,6 +76,10 @@ TOP = (
         "these values (Cartesian product in file order)", default={}),
     Key("random", Table("seed, samples and dotted scenario keys with distributions"),
         "seeded random variations (below)", default={}),
+    Key("record", Text(choices=RECORDS), "what each member leaves: \"folders\", its run "
+        "folder OUT/runs/MEMBER/ (time series, metrics, manifest) and its row; \"summary\", "
+        "its row of results.parquet only (metrics and varied values; for sweeps of 10^5 "
+        "members); robocosim sweep --record sets it too", default="folders"),
 )
 #: Keys of [random] besides the varied ones.
 RANDOM = (
@@ -108,6 +116,7 @@ class Sweep:
     random_keys: tuple[str, ...]
     seed: int | None
     members: tuple[Member, ...]
+    record: str = "folders"     # RECORDS
 
     @property
     def varied_keys(self) -> tuple[str, ...]:
@@ -155,7 +164,7 @@ def expand(raw: dict, source: str, base_dir: Path, text: str = "") -> Sweep:
             _check_key(base, key, ref, fail)
     members = _members(refs, bases, fixed, grid, seed, samples, dists, fail)
     return Sweep(name, description, source, text, tuple(grid), tuple(dists), seed,
-                 tuple(members))
+                 tuple(members), top["record"])
 
 
 def _stem_name(source: str, fail) -> str:

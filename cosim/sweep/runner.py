@@ -2,12 +2,15 @@
 
     OUT/
       sweep.toml          the sweep file as given
-      sweep.json          the sweep's name, source and every member (id, base, overrides)
-      runs/<member id>/   one run folder per member, as ``robocosim run`` writes it
+      sweep.json          the sweep's name, source, record mode and every member (id, base,
+                          overrides)
+      runs/<member id>/   one run folder per member, as ``robocosim run`` writes it (not with
+                          record = "summary": cosim.sweep.summary)
       results.parquet     one row per member: index, member, base, law, the varied values
       results.csv         (a vector key ``initial.q`` as ``initial.q[0]``, ``initial.q[1]``),
                           status, message, the metrics (cosim.master.metrics; the error window
-                          as window_t0_s, window_t1_s), folder, reused
+                          as window_t0_s, window_t1_s), folder, reused (cosim.sweep.rows);
+                          with record = "summary", base_sha256 too
 
 A member is finished when its run folder's metrics.json has a final status (ok, diverged,
 failed) and its scenario.toml is the member's scenario; a rerun into the same OUT skips it
@@ -19,29 +22,21 @@ message; it never stops the sweep.
 from __future__ import annotations
 
 import contextlib
-import json
 import os
-import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from cosim import scenario as scenarios
-from cosim.sweep import Member, Sweep
-from cosim.sweep.cluster import Cluster, client_for
+from cosim.sweep import Member, Sweep, summary
+from cosim.sweep.definition import RECORDS
+from cosim.sweep.cluster import Cluster, client_for, lost_message
+from cosim.sweep.rows import FINAL, ONE_AT_A_TIME, table_row, write_table
 from robocosim import runfolder
 from robocosim.errors import RobocosimError, RunFolderError, SweepError
 
 MARKER = "sweep.json"
-FINAL = ("ok", "diverged", "failed")
-#: Metric columns of the table, in this order; any other scalar metric follows, sorted.
-METRIC_COLUMNS = ("stopped_at_s", "diverged_at_s", "max_err_m", "rms_err_m", "final_err_m",
-                  "min_abs_det_Jhat", "peak_abs_tau_Nm", "peak_abs_tau_Nm_in_window", "rms_tau_Nm",
-                  "peak_abs_qd_cmd_rad_s", "peak_abs_qd_cmd_rad_s_in_window",
-                  "rms_qd_cmd_rad_s", "steps", "rows", "step_s", "duration_s", "wall_s")
 TABLE_SECONDS = 2.0
-#: FMUs are not thread-safe: one member at a time per process, whatever the worker threads.
-_ONE_AT_A_TIME = threading.Lock()
 
 
 @dataclass
@@ -67,7 +62,7 @@ def run_member(task: dict) -> dict:
     ``message``, ``metrics`` (None if nothing ran), ``task_s`` (seconds in this function)
     and ``pid`` (of the process that ran it).
     """
-    with _ONE_AT_A_TIME:
+    with ONE_AT_A_TIME:
         t0 = time.perf_counter()
         try:
             from cosim import master
@@ -131,56 +126,6 @@ def _plan(sweep: Sweep, runs: Path, after_run=None):
     return known, tasks, versions
 
 
-def _flat(varied: dict) -> dict:
-    out = {}
-    for key, value in varied.items():
-        if isinstance(value, list) and all(isinstance(v, (int, float)) for v in value):
-            out.update({f"{key}[{i}]": v for i, v in enumerate(value)})
-        elif isinstance(value, (list, dict)):
-            out[key] = json.dumps(value)
-        else:
-            out[key] = value
-    return out
-
-
-def table_row(member: Member, outcome: dict, runs: Path) -> dict:
-    """One row of the aggregate table (see the module docstring)."""
-    metrics = outcome.get("metrics") or {}
-    row = {"index": member.index, "member": member.id, "base": member.label,
-           "law": metrics.get("law", member.law), **_flat(member.varied),
-           "status": outcome["status"], "message": outcome["message"]}
-    row.update({k: metrics.get(k) for k in METRIC_COLUMNS})
-    row["window_t0_s"], row["window_t1_s"] = metrics.get("error_window_s") or (None, None)
-    extra = sorted(k for k, v in metrics.items() if k not in row and k not in ("scenario",)
-                   and (v is None or isinstance(v, (int, float, str))))
-    row.update({k: metrics[k] for k in extra})
-    row["folder"] = f"runs/{member.id}" if (runs / member.id / "metrics.json").is_file() \
-        and outcome.get("metrics") else None
-    row["reused"] = bool(outcome.get("reused", False))
-    return row
-
-
-def write_table(folder: Path, rows: list[dict]):
-    """results.parquet and results.csv from ``rows`` (sorted by index); the DataFrame."""
-    import pandas as pd
-
-    table = pd.DataFrame(sorted(rows, key=lambda r: r["index"]))
-    for column in (*METRIC_COLUMNS, "window_t0_s", "window_t1_s"):
-        if column in table:
-            kind = "Int64" if column in ("steps", "rows") else "float64"
-            table[column] = pd.to_numeric(table[column], errors="coerce").astype(kind)
-    for column in table.columns[table.dtypes == object]:
-        kinds = {type(v) for v in table[column] if v is not None}
-        if len(kinds) > 1:
-            table[column] = [None if v is None else str(v) for v in table[column]]
-    for name, write in (("results.parquet", lambda p: table.to_parquet(p, index=False)),
-                        ("results.csv", lambda p: table.to_csv(p, index=False))):
-        tmp = folder / f".{name}.tmp"
-        write(tmp)
-        tmp.replace(folder / name)
-    return table
-
-
 def check_folder(out: str | Path) -> Path:
     """``out`` as an absolute path, if it is absent, empty or a sweep folder (nothing is
     written); a non-empty folder of anything else is refused."""
@@ -192,13 +137,16 @@ def check_folder(out: str | Path) -> Path:
     return out
 
 
-def write_definition(sweep: Sweep, folder: Path) -> None:
-    """sweep.toml, sweep.json and runs/ in ``folder``."""
-    (folder / "runs").mkdir(parents=True, exist_ok=True)
+def write_definition(sweep: Sweep, folder: Path, record: str = "folders") -> None:
+    """sweep.toml, sweep.json and (with record = "folders") runs/ in ``folder``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    if record == "folders":
+        (folder / "runs").mkdir(exist_ok=True)
     (folder / "sweep.toml").write_text(sweep.text, encoding="utf-8")
     runfolder.write_json(folder / MARKER, {
         "robocosim_sweep": 1, "name": sweep.name, "description": sweep.description,
-        "source": sweep.source, "seed": sweep.seed, "grid_keys": list(sweep.grid_keys),
+        "source": sweep.source, "record": record, "seed": sweep.seed,
+        "grid_keys": list(sweep.grid_keys),
         "random_keys": list(sweep.random_keys), "updated_utc": runfolder.utc_now(),
         "members": [m.to_dict() for m in sweep.members]})
 
@@ -206,16 +154,6 @@ def write_definition(sweep: Sweep, folder: Path) -> None:
 def _serial(tasks):
     for task in tasks:
         yield task, run_member(task)
-
-
-def _lost(exc: Exception) -> str:
-    name = type(exc).__name__
-    text = f"the Dask task failed: {name}: {exc}"
-    if name == "KilledWorker":
-        text += ("; the worker process died while running this member (a crash of the FMU's "
-                 "binary kills it: plant.isolate = true, or the default auto for an FMU "
-                 "robocosim did not build, runs the FMU in a process of its own)")
-    return text
 
 
 def _on_dask(client, tasks):
@@ -228,24 +166,37 @@ def _on_dask(client, tasks):
             try:
                 outcome = future.result()
             except Exception as exc:  # noqa: BLE001 - a lost worker fails its member only
-                outcome = {"status": "failed", "metrics": None, "message": _lost(exc)}
+                outcome = {"status": "failed", "metrics": None, "message": lost_message(exc)}
             yield by_key[future.key], outcome
     finally:
         client.cancel(futures)
 
 
 def run_sweep(sweep: Sweep, out: str | Path, cluster: Cluster = Cluster(), *,
-              progress: bool = True, after_run=None) -> SweepResult:
+              progress: bool = True, after_run=None, record: str | None = None
+              ) -> SweepResult:
     """Run every unfinished member of ``sweep`` into ``out`` and write the table; with
     ``after_run`` (a picklable function of a run folder's path, e.g. the reports' run-report
-    writer) is called in the worker on each member's folder once it has run.
+    writer) is called in the worker on each member's folder once it has run. ``record``
+    ("folders" or "summary", :data:`cosim.sweep.definition.RECORDS`) overrides the sweep
+    file's; "summary" is :mod:`cosim.sweep.summary`.
 
-    Raises only for bad input before anything is written (an unusable ``out``, a bundled FMU
-    that cannot be built, a cluster that cannot be reached or started).
+    Raises only for bad input before anything is written (an unusable ``out`` or
+    ``record``, a bundled FMU that cannot be built, a cluster that cannot be reached or
+    started).
     """
     from fmus.bundled import ensure_bundled
 
+    record = sweep.record if record is None else record
+    if record not in RECORDS:
+        raise SweepError(f"record: unknown {record!r}; expected one of "
+                         + ", ".join(f'"{r}"' for r in RECORDS))
+    if record == "summary" and after_run is not None:
+        raise SweepError('--run-reports: a report per member needs its run folder; expected '
+                         'record = "folders" (record = "summary" writes no member folder)')
     folder = check_folder(out)
+    if record == "summary":
+        return _run_summary(sweep, folder, cluster, progress)
     known, tasks, versions = _plan(sweep, folder / "runs", after_run)
     for version in sorted(versions):      # build once here, before any worker needs it
         ensure_bundled(version)
@@ -261,6 +212,38 @@ def run_sweep(sweep: Sweep, out: str | Path, cluster: Cluster = Cluster(), *,
             table = write_table(folder, rows)
     reused = sum(1 for o in known.values() if o.get("reused"))
     return SweepResult(folder, table, len(tasks), reused, timings)
+
+
+def _run_summary(sweep: Sweep, folder: Path, cluster: Cluster, progress: bool) -> SweepResult:
+    """record = "summary" (:mod:`cosim.sweep.summary`): rows only, in parts, resumable."""
+    from fmus.bundled import ensure_bundled
+
+    for version in sorted(summary.fmi_versions(sweep)):   # built once, before the workers
+        ensure_bundled(version)
+    hashes = summary.base_hashes(sweep)
+    parts = summary.Parts(folder)
+    where = summary.finished(sweep, folder, hashes, parts)
+    members = [m for m in sweep.members if where[m.index] < 0]
+    with client_for(cluster, len(members)) as client:
+        write_definition(sweep, folder, record="summary")
+        reused = summary.keep(sweep, folder, where, parts)
+        workers = _workers(cluster, client, len(members))
+        bar = _bar(sweep, len(sweep.members), reused, progress)
+        try:
+            timings = summary.collect(sweep, folder, client, workers, hashes, members, parts,
+                                      bar)
+        finally:
+            bar.close()
+            table = parts.assemble(folder, sweep.members)
+    return SweepResult(folder, table, len(members), reused,
+                       [(float(s), bool(first)) for s, first in timings])
+
+
+def _workers(cluster: Cluster, client, tasks: int) -> int:
+    """How many processes run the members: the local cluster's, or the given cluster's."""
+    if client is None or (cluster.client is None and not cluster.scheduler):
+        return cluster.local_workers(tasks)
+    return max(1, len(client.nthreads()))
 
 
 def _collect(tasks, client, members, rows: list, folder: Path, bar) -> list:

@@ -14,7 +14,7 @@ import pytest
 from cosim import scenario
 from cosim import sweep as sweeps
 from cosim.cli import main
-from cosim.sweep.cluster import Cluster, client_for
+from cosim.sweep.cluster import Cluster
 from cosim.sweep.runner import run_sweep
 from reports import write_run_report
 from robocosim.runfolder import read_json, write_json
@@ -56,13 +56,6 @@ def write(tmp_path, text, name="sweep.toml"):
     path = tmp_path / name
     path.write_text(text)
     return path
-
-
-@pytest.fixture(scope="module")
-def client():
-    """The sweep's own 2-worker LocalCluster."""
-    with client_for(Cluster(workers=2), tasks=2) as c:
-        yield c
 
 
 @pytest.fixture(scope="module")
