@@ -84,7 +84,9 @@ ModelInstance *createInstance(const char *function, const char *instanceName,
         freeInstance(comp);
         return NULL;
     }
-    if (!supports(type)) {
+    if (!instanceName || !instanceName[0]) {
+        logError(comp, "%s: the instance name is empty: expected a non-empty name", function);
+    } else if (!supports(type)) {
         logError(comp, "%s: this FMU does not support %s", function,
                  type == ModelExchange ? "Model Exchange" : "Co-Simulation");
     } else if (!token || strcmp(token, INSTANTIATION_TOKEN) != 0) {

@@ -19,7 +19,7 @@
 static double stepCount(ModelInstance *comp, const char *function, double t, double h,
                         double dt) {
     double n = h / dt;
-    if (fabs(t - comp->time) > TIME_TOLERANCE * dt) {
+    if (!isfinite(t) || fabs(t - comp->time) > TIME_TOLERANCE * dt) {
         logError(comp, "%s: unexpected communication point %.15g s: expected %.15g s, the end "
                  "of the previous step", function, t, comp->time);
     } else if (!(h > 0) || !isfinite(h)) {

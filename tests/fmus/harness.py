@@ -49,12 +49,14 @@ class Plant:
     integers: dict = field(default_factory=dict)
     start_time: float = 0.0
     log: list = field(default_factory=list)
+    instance_name: str = "plant"
 
     def __post_init__(self):
         md = self.fmu.description
         cls = FMU2Slave if self.fmu.version == "2.0" else FMU3Slave
         self.slave = cls(guid=md.guid, unzipDirectory=str(self.fmu.unzipdir),
-                         modelIdentifier=md.coSimulation.modelIdentifier, instanceName="plant")
+                         modelIdentifier=md.coSimulation.modelIdentifier,
+                         instanceName=self.instance_name)
         if self.fmu.version == "2.0":
             self._callbacks = fmi2CallbackFunctions()
             self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log2)

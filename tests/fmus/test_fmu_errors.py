@@ -127,3 +127,18 @@ def test_diverging_state_ends_do_step_with_an_error(fmu):
     plant = Plant(fmu, reals={"tau1": 1e300}).initialize()
     log = refused(plant, plant.step, 0.0, H)
     assert "the state is no longer finite at t = 0.001 s (diverged)" in log
+
+
+@pytest.mark.parametrize("t", [math.nan, math.inf])
+def test_a_communication_point_that_is_not_finite_is_refused(fmu, t):
+    plant = Plant(fmu).initialize()
+    log = refused(plant, plant.step, t, H)
+    assert "unexpected communication point" in log
+    plant.step(0.0, H)
+
+
+def test_an_empty_instance_name_is_refused_at_instantiation(fmu):
+    log = []
+    with pytest.raises(Exception, match="[Ff]ailed to instantiate|instantiate"):
+        Plant(fmu, instance_name="", log=log)
+    assert any("the instance name is empty" in m for _, m in log)
