@@ -73,6 +73,15 @@ def build(source: str, name: str, links: list[RawLink], joints: list[RawJoint],
         keep = raw is not None and link in moving
         checked.append(Link(link, params.inertial(table, link, raw) if keep else None))
     _check_bodies(source, typed, active, moving, {l.name: l for l in checked})
+    mentioned = {v for j in joints for v in j.origin if isinstance(v, str)}
+    mentioned |= {v for l in links if l.inertial is not None
+                  for v in (l.inertial.mass, *l.inertial.com, *l.inertial.inertia)
+                  if isinstance(v, str)}
+    unused = sorted(set(table.named) - mentioned) if inline else []
+    if unused:
+        fail(source, f"parameters.{unused[0]}", "not used by any joint origin, centre of mass, "
+             "mass or inertia of the chain; expected each [parameters] entry to be used "
+             "(or removed)")
     if table.unused_values():
         fail(source, f"parameters.{table.unused_values()[0]}",
              f"not a parameter of the description; expected one of {sorted(table.params)}")

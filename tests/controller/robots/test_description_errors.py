@@ -210,6 +210,17 @@ def test_inline_chain_names_an_unknown_parameter(tmp_path):
         description.read(path)
 
 
+def test_an_inline_parameter_nothing_uses_is_named(tmp_path):
+    path = tmp_path / "robot.toml"
+    path.write_text('[parameters]\nlen = 0.5\nspare = 2.0\n[[joint]]\nname = "j"\n'
+                    'type = "revolute"\nparent = "b"\nchild = "l"\norigin = ["len", 0, 0]\n'
+                    '[[link]]\nname = "b"\n[[link]]\nname = "l"\nmass = 1.0\n'
+                    'inertia = {ixx = 0.1, iyy = 0.1, izz = 0.1}\n')
+    with pytest.raises(DescriptionError, match=r"parameters.spare: not used by any joint "
+                                               r"origin, centre of mass, mass or inertia"):
+        description.read(path)
+
+
 def padded(text: str, size: int, padding: tuple[str, str, str]) -> bytes:
     """``text`` padded to ``size`` bytes: ``padding`` is (opening, filler, closing)."""
     opening, filler, closing = padding
