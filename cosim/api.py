@@ -145,7 +145,8 @@ def export(scenario: Scenario, out: str | Path, *, fmi_version: str = "2.0",
 
 
 def run_system(ssp: str | Path, out: str | Path | None = None, *, step: float | None = None,
-               stop_time: float | None = None, report: bool = True) -> RunResult:
+               stop_time: float | None = None, report: bool = True,
+               max_data_bytes: float | None = None) -> RunResult:
     """Run the SSP system ``ssp`` with robocosim's master into the run folder ``out``
     (default ``runs/<file name>``); with ``report``, its report.html.
 
@@ -156,7 +157,8 @@ def run_system(ssp: str | Path, out: str | Path | None = None, *, step: float | 
     bound = systems.open_system(ssp)
     try:
         tm = systems.timing(bound, step, stop_time)
-        result = systems.run_system(bound, out or Path("runs") / Path(ssp).stem, tm)
+        budget = {} if max_data_bytes is None else {"max_data_bytes": float(max_data_bytes)}
+        result = systems.run_system(bound, out or Path("runs") / Path(ssp).stem, tm, **budget)
     finally:
         bound.archive.close()
     if report:

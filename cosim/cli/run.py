@@ -32,6 +32,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="SSP systems only: communication step (s) instead of the system's")
     p.add_argument("--stop-time", type=float, metavar="S",
                    help="SSP systems only: stop time (s) instead of the system's")
+    p.add_argument("--max-data-bytes", type=float, metavar="B",
+                   help="SSP systems only: refuse to start a run whose time series would "
+                        "take more (default 2e9; a scenario's key max_data_bytes)")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary line")
     p.set_defaults(func=run)
     return p
@@ -46,11 +49,12 @@ def run(args) -> int:
         from cosim.cli.run_system import run_system
 
         return run_system(args)
-    if args.step is not None or args.stop_time is not None:
+    if args.step is not None or args.stop_time is not None or args.max_data_bytes is not None:
         from robocosim.errors import ScenarioError
 
-        raise ScenarioError("--step and --stop-time apply to SSP systems; for a scenario use "
-                            "--set step=... or --set duration=...")
+        raise ScenarioError("--step, --stop-time and --max-data-bytes apply to SSP systems; "
+                            "for a scenario use --set step=..., --set duration=... or --set "
+                            "max_data_bytes=...")
     overrides = parse_assignments(args.sets)
     overrides.update(plant_overrides(args, overrides))
     overrides.update(realtime_overrides(args.realtime, overrides))

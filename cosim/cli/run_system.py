@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from robocosim.errors import SspError
 
 #: run options that belong to scenarios, with the flag that gives them
@@ -21,7 +23,12 @@ def run_system(args) -> int:
         if getattr(args, attribute):
             raise SspError(f"{flag} applies to scenarios, not to an SSP system "
                            f"({args.scenario}); set parameters in its .ssv files instead")
-    result = api.run_system(args.scenario, args.out, step=args.step, stop_time=args.stop_time)
+    if args.max_data_bytes is not None and not (args.max_data_bytes > 0
+                                                and math.isfinite(args.max_data_bytes)):
+        raise SspError(f"--max-data-bytes: expected a positive number of bytes, got "
+                       f"{args.max_data_bytes:g}")
+    result = api.run_system(args.scenario, args.out, step=args.step, stop_time=args.stop_time,
+                            max_data_bytes=args.max_data_bytes)
     if not args.quiet:
         print(one_line(result))
         print(f"run folder: {result.folder}")

@@ -42,6 +42,11 @@ def _existing(folder: Path) -> Path:
     return folder
 
 
+def free_space(out: Path) -> int:
+    """Free bytes on the disk ``out`` would be written to (its nearest existing folder)."""
+    return shutil.disk_usage(_existing(Path(out))).free
+
+
 def check(scenario: Scenario, out: Path, columns: int) -> None:
     """Refuse the run of ``scenario`` (``columns`` columns) into ``out`` if it is too large
     (see the module).

@@ -52,6 +52,9 @@ class SspArchive:
         self.close()
 
 
+#: The most components a system may have (each is an FMU instance, opened in turn).
+MAX_COMPONENTS = 64
+
 def _fail(where: str, message: str):
     raise SspError(f"{where}: {message}")
 
@@ -170,6 +173,9 @@ def _bindings(node, folder: Path, where: str) -> tuple[Parameter, ...]:
 
 def _components(system_node, folder: Path) -> tuple[Component, ...]:
     elements = system_node.find(f"{{{SSD}}}Elements")
+    if elements is not None and len(elements) > MAX_COMPONENTS:
+        _fail(f"{SSD_NAME}: ssd:Elements", f"{len(elements)} components; expected at most "
+                                           f"{MAX_COMPONENTS}")
     out = []
     for node in [] if elements is None else list(elements):
         tag = node.tag.split("}")[1]

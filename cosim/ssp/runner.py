@@ -31,6 +31,8 @@ from robocosim.errors import FmuError, SspError
 
 __all__ = ["Timing", "timing", "run_system"]
 
+#: The time-series budget of an SSP run by default (B): a scenario's max_data_bytes.
+DEFAULT_MAX_DATA_BYTES = 2.0e9
 BLOCK_ROWS = 8192
 FLUSH_SECONDS = 0.5
 NONFINITE = 4   # the record status of a non-finite value (cosim.master.cycle's code for it)
@@ -210,11 +212,31 @@ def _loop(plan: _Plan, comps, tm: Timing, recorder: Recorder, on_rows) -> tuple:
     return None, None, steps, None
 
 
-def run_system(bound: BoundSystem, out: str | Path, tm: Timing) -> RunResult:
+def data_budget(tm: Timing, columns: int, out: Path, limit: float) -> None:
+    """Refuse a run whose time series would exceed ``limit`` bytes, or the free space of
+    ``out``'s disk (the estimate of scenario runs, :mod:`cosim.master.budget`)."""
+    from cosim.master import budget
+
+    rows = tm.steps + 1
+    size = rows * (columns + 3) * budget.BYTES_PER_VALUE      # + step, t, status
+    what = (f"the run would write about {budget.size_text(size)} ({rows} rows of "
+            f"{columns + 3} columns)")
+    if size > limit:
+        raise SspError(f"{what}; the limit is {budget.size_text(limit)} (--max-data-bytes): "
+                       "shorten the stop time, lengthen the step or raise the limit")
+    free = budget.free_space(out)
+    if size > free:
+        raise SspError(f"{what} into {out}, whose disk has {budget.size_text(free)} free: free "
+                       "space, or write elsewhere with --out")
+
+
+def run_system(bound: BoundSystem, out: str | Path, tm: Timing,
+               max_data_bytes: float = DEFAULT_MAX_DATA_BYTES) -> RunResult:
     """Run ``bound`` with ``tm`` into the run folder ``out``; return its metrics.
 
-    Raises only for bad input found before the run starts (SspError, FmuOpenError);
-    anything that goes wrong once it runs is a status in metrics.json.
+    Raises only for bad input found before the run starts (SspError, FmuOpenError, a time
+    series over ``max_data_bytes`` or the disk's free space); anything that goes wrong once
+    it runs is a status in metrics.json.
     """
     actions = schedule(bound)
     roles: Roles | None = find_roles(bound)
@@ -222,6 +244,7 @@ def run_system(bound: BoundSystem, out: str | Path, tm: Timing) -> RunResult:
     wall0 = time.perf_counter()
     with ExitStack() as stack:
         plan = _Plan(bound, actions)
+        data_budget(tm, len(plan.columns), Path(out), max_data_bytes)
         comps = _open(bound, plan, tm.start, log, stack)
         folder = record.prepare(Path(out), bound, plan.columns, roles, tm)
         recorder = Recorder(folder / "timeseries", record.column_units(bound, plan.columns),

@@ -147,11 +147,37 @@ def test_cli_prints_one_error_line_and_exits_2(exported, tmp_path, capsys):
     assert err.startswith("error: component 'plant': its FMU") and err.count("\n") == 1
 
 
-def test_options_of_the_other_kind_of_run_are_refused(capsys):
-    assert main(["run", "controller1", "--step", "0.01"]) == 2
-    assert capsys.readouterr().err == ("error: --step and --stop-time apply to SSP systems; "
-                                       "for a scenario use --set step=... or --set "
-                                       "duration=...\n")
+@pytest.mark.parametrize("flag", [["--step", "0.01"], ["--max-data-bytes", "1e6"]])
+def test_options_of_the_other_kind_of_run_are_refused(flag, capsys):
+    assert main(["run", "controller1", *flag]) == 2
+    assert capsys.readouterr().err == ("error: --step, --stop-time and --max-data-bytes apply "
+                                       "to SSP systems; for a scenario use --set step=..., "
+                                       "--set duration=... or --set max_data_bytes=...\n")
+
+
+@pytest.mark.parametrize("stop, limit, problem", [
+    ("1e30", None, r"the run would write about .* rows of .* columns\); the limit is 2 GB "
+                   r"\(--max-data-bytes\)"),
+    ("10.0", 1000.0, r"the limit is 1 kB \(--max-data-bytes\)"),
+])
+def test_an_ssp_run_over_its_data_budget_is_refused_before_it_starts(stop, limit, problem,
+                                                                     exported, tmp_path):
+    """stopTime="1e30" wrote 3.4 GB in 300 s before: now refused, nothing written."""
+    ssp = rewrite_ssp(exported().system, tmp_path / "x.ssp",
+                      {SSD: ('stopTime="10.0"', f'stopTime="{stop}"')})
+    with pytest.raises(SspError, match=problem):
+        api.run_system(ssp, tmp_path / "run", report=False, max_data_bytes=limit)
+    assert not (tmp_path / "run").exists()
+
+
+def test_a_system_of_more_components_than_the_bound_is_refused(exported, tmp_path):
+    import re as _re
+    with zipfile.ZipFile(exported().system) as z:
+        ssd = z.read(SSD).decode()
+    one = _re.search(r"<ssd:Component .*?</ssd:Component>", ssd, _re.S).group(0)
+    many = "".join(one.replace('name="plant"', f'name="p{k}"') for k in range(65))
+    ssp = rewrite_ssp(exported().system, tmp_path / "x.ssp", {SSD: (one, one + many)})
+    refused(ssp, r"ssd:Elements: 67 components; expected at most 64", tmp_path)
 
 
 @pytest.mark.parametrize("source, problem", [
