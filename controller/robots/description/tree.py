@@ -77,6 +77,9 @@ def build(source: str, name: str, links: list[RawLink], joints: list[RawJoint],
     mentioned |= {v for l in links if l.inertial is not None
                   for v in (l.inertial.mass, *l.inertial.com, *l.inertial.inertia)
                   if isinstance(v, str)}
+    # a prismatic joint's axis scale is named by its joint (params.joint), not by a slot
+    mentioned |= {params.identifier(f"{j.name}_scale") for j in joints
+                  if j.type == "prismatic"}
     unused = sorted(set(table.named) - mentioned) if inline else []
     if unused:
         fail(source, f"parameters.{unused[0]}", "not used by any joint origin, centre of mass, "

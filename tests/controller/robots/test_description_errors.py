@@ -303,3 +303,17 @@ def test_a_joints_limits_are_read_and_kept_in_the_resolved_description(tmp_path)
 ])
 def test_bad_joint_limits_are_refused_naming_the_joint(lower, upper, problem, tmp_path):
     assert problem in refused(tmp_path, _limited(lower, upper))
+
+
+def test_the_resolved_description_of_a_prismatic_arm_reads_back(tmp_path):
+    """A prismatic joint's scale is a [parameters] entry of the resolved description that
+    no slot names (its joint does): it is used, not refused as unused."""
+    from controller.robots.description import resolved
+    from tests.controller.robots.arms import URDFS
+
+    chain = description.read(URDFS / "rp_arm.urdf")
+    again = tmp_path / "resolved.toml"
+    again.write_text(resolved.to_toml(chain))
+    back = description.read(again)
+    assert [p.name for p in back.parameters] == [p.name for p in chain.parameters]
+    assert any(p.name.endswith("_scale") for p in back.parameters)
