@@ -143,8 +143,8 @@ def _member(folder: Path, source: str, where: str) -> Path:
     path = PurePosixPath(source)
     if (path.is_absolute() or ".." in path.parts or ":" in source or "\\" in source
             or not path.parts):
-        _fail(where, f"parameter binding source {source!r}: expected a file of the archive "
-                     "(a relative path inside it)")
+        _fail(where, f"parameter binding source outside the archive, {source!r}: expected "
+                     "a file of the archive (a relative path inside it)")
     target = folder.joinpath(*path.parts)
     try:
         info = os.lstat(target)

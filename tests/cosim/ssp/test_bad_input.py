@@ -181,9 +181,9 @@ def test_a_system_of_more_components_than_the_bound_is_refused(exported, tmp_pat
 
 
 @pytest.mark.parametrize("source, problem", [
-    ("/etc/passwd", "expected a file of the archive"),
-    ("../../../../../../../../etc/passwd", "expected a file of the archive"),
-    ("file:///etc/passwd", "expected a file of the archive"),
+    ("/etc/passwd", "outside the archive"),
+    ("../../../../../../../../etc/passwd", "outside the archive"),
+    ("file:///etc/passwd", "outside the archive"),
     ("resources/missing.ssv", "the archive has no such file"),
     ("resources", "expected a regular file of the archive"),
 ])
@@ -193,4 +193,7 @@ def test_a_binding_source_outside_the_archive_is_refused_unread(source, problem,
     it is opened (/etc/passwd, a path climbing out with ../)."""
     ssp = rewrite_ssp(exported().system, tmp_path / "x.ssp",
                       {SSD: ('source="resources/controller.ssv"', f'source="{source}"')})
-    refused(ssp, re.escape(f"parameter binding source {source!r}: {problem}"), tmp_path)
+    message = (f"parameter binding source outside the archive, {source!r}: expected a file "
+               "of the archive" if problem == "outside the archive" else
+               f"parameter binding source {source!r}: {problem}")
+    refused(ssp, re.escape(message), tmp_path)
