@@ -64,7 +64,6 @@ def convergence(scenario: Scenario) -> dict:
     Returns ``{"converged", "status", "message", "start_err_m", "tail_err_m"}``.
     """
     import dataclasses
-    import tempfile
 
     import numpy as np
 
@@ -75,8 +74,7 @@ def convergence(scenario: Scenario) -> dict:
     end = t0 + scenario.duration
     tail = dataclasses.replace(scenario, data={
         **scenario.data, "error_window": [end - CONVERGED_TAIL * scenario.duration, end]})
-    with tempfile.TemporaryDirectory(prefix="robocosim-init-") as folder:
-        metrics = master.run(tail, Path(folder) / "run", progress=False).metrics
+    metrics = master.run_metrics(tail)        # the run's metrics.json, no folder written
     tail_err = metrics.get("max_err_m")
     ok = (metrics["status"] == "ok" and tail_err is not None
           and tail_err < CONVERGED_RATIO * start)
