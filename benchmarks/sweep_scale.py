@@ -190,20 +190,36 @@ class _Memory:
         self._thread.join()
 
 
+def _cpu(procs) -> dict:
+    """CPU seconds (user + system) of each process so far."""
+    out = {}
+    for name, proc in procs.items():
+        try:
+            times = proc.cpu_times()
+            out[name] = times.user + times.system
+        except Exception:  # noqa: BLE001 - a worker that restarted is not counted
+            out[name] = 0.0
+    return out
+
+
 def _timed(sweep, out: Path, cluster, memory: _Memory) -> dict:
     from cosim.sweep import runner
 
     bar = runner._bar
     runner._bar = lambda sw, total, done, enabled: _Meter(total, done, memory.mark)
     try:
+        cpu0, load0 = _cpu(memory.procs), os.getloadavg()[0]
         t0 = time.perf_counter()
         result = runner.run_sweep(sweep, out, cluster, progress=True)
         wall = time.perf_counter() - t0
+        cpu1, load1 = _cpu(memory.procs), os.getloadavg()[0]
     finally:
         runner._bar = bar
     memory.mark("table")
+    cpu = {name: cpu1[name] - cpu0[name] for name in cpu0}
     return {"members": len(result.table), "ran": result.ran, "wall_s": wall,
-            "per_s": result.ran / wall, "counts": result.counts(), "marks": memory.marks}
+            "per_s": result.ran / wall, "counts": result.counts(), "marks": memory.marks,
+            "cpu_s": cpu, "load_1min": (load0, load1)}
 
 
 def serial(sweep, out: Path) -> dict:
@@ -249,6 +265,17 @@ def report(steps: list, cold: list[dict], s: dict, c: dict, workers: int) -> Non
           f"{c['per_s']:7.1f} members/s   {c['counts']} (cluster start-up "
           f"{c['cluster_start_s']:.1f} s apart)")
     print(f"  ratio cluster / serial (members per second)   {c['per_s'] / s['per_s']:5.2f}x")
+    per = {name: 1e3 * v / fig["ran"] for fig in (s, c) for name, v in fig["cpu_s"].items()
+           if fig is c}
+    serial_ms = 1e3 * s["cpu_s"]["client"] / s["ran"]
+    total = sum(per.values())
+    print(f"  CPU per member [ms]: serial {serial_ms:.1f}; cluster "
+          + ", ".join(f"{name} {v:.1f}" for name, v in per.items())
+          + f" (the client holds the LocalCluster's scheduler); on {workers} idle cores the "
+          f"ratio could reach at most {serial_ms * workers / max(total, serial_ms):.2f}x")
+    print(f"  1-minute load average at start and end: serial {s['load_1min'][0]:.2f} -> "
+          f"{s['load_1min'][1]:.2f}, cluster {c['load_1min'][0]:.2f} -> "
+          f"{c['load_1min'][1]:.2f} (each of our processes adds 1 while it runs)")
     for name, fig in (("serial", s), ("cluster", c)):
         print(f"  RSS, {name} [MB]: at, then each process's current / peak so far")
         for label, now, peak in fig["marks"]:
