@@ -113,6 +113,13 @@ def _safe_relative(name: str) -> bool:
     return bool(parts) and not Path(name).is_absolute() and ".." not in parts
 
 
+def _umask() -> int:
+    """The process's umask (read by setting it and setting it back)."""
+    current = os.umask(0o022)
+    os.umask(current)
+    return current
+
+
 class Output:
     """A claimed output folder (:func:`claim`)."""
 
@@ -145,8 +152,11 @@ class Output:
                                    "robocosim's own sub-folder")
         return parent
 
-    def write(self, name: str, data: bytes | str, mode: int = 0o644) -> Path:
-        """Write ``data`` to ``name`` (relative) by a rename; returns the path."""
+    def write(self, name: str, data: bytes | str, mode: int | None = None) -> Path:
+        """Write ``data`` to ``name`` (relative) by a rename; returns the path. ``mode``
+        defaults to 0666 less the umask, as a file created by open() gets it."""
+        if mode is None:
+            mode = 0o666 & ~_umask()
         if isinstance(data, str):
             data = data.encode("utf-8")
         parent = self._parent(name)
@@ -164,7 +174,7 @@ class Output:
         self.written.append(name)
         return target
 
-    def copy(self, name: str, source: Path, mode: int = 0o644) -> Path:
+    def copy(self, name: str, source: Path, mode: int | None = None) -> Path:
         return self.write(name, Path(source).read_bytes(), mode)
 
     def finish(self, what: str) -> Path:
