@@ -162,3 +162,26 @@ def test_a_name_that_cannot_be_shown_on_one_line_is_refused_at_the_description(
         description.read(path, Options(task=("x", "y")))
     assert "\n" not in str(err.value)
     assert problem in str(err.value), str(err.value)
+
+
+def test_the_exported_controller_fmu_of_the_hostile_arm_builds_loads_and_runs_nothing(
+        arms, capsys):
+    """The controller FMU's own sources (config.h, variables.toml, robot_data.c) once held
+    the robot's name in a C comment: a name closing it put a constructor into the binary."""
+    from fmpy.validation import validate_fmu
+
+    base, sentinel, _, folders = arms
+    scenario = base / "export-hostile.toml"
+    assert main(["scenario", "init", str(folders["hostile"]), "--law", "controller1",
+                 "--out", str(scenario)]) == 0, capsys.readouterr().err
+    exported = api.export(api.load_scenario(scenario), base / "export")
+    assert validate_fmu(str(exported.controller)) == []
+    with zipfile.ZipFile(exported.controller) as z:
+        for name in z.namelist():
+            if name.endswith((".c", ".h")):
+                text = z.read(name).decode("utf-8")
+                outside = re.sub(r'"(?:[^"\\\n]|\\[0-7]{3}|\\.)*"', '""', text)
+                assert not re.search(r"system\s*\(|\(constructor\)|\*/__attr", outside), name
+    run = api.run_system(exported.system, base / "run-export", stop_time=0.05, report=False)
+    assert run.status == "ok"
+    assert _ran(base, sentinel) == []
