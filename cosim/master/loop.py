@@ -28,7 +28,6 @@ from cosim import fmu as fmu_access
 from cosim.master import budget
 from cosim.master import layout, native_loop, pacing
 from controller.laws.base import sizes_of
-from cosim.master.limits import task_error_limit
 from cosim.master.metrics import MetricsAccumulator
 from cosim.master.recorder import NullRecorder, Recorder
 from cosim.master.watch import RunWatch
@@ -138,16 +137,8 @@ class _Loop:
         self.sc, self.plant, self.rec, self.metrics = scenario, plant, recorder, metrics
         self.flush_s = ISOLATED_FLUSH_SECONDS if setup.isolate else FLUSH_SECONDS
         self.on_flush = on_flush or (lambda rows, t_last: None)
-        n = scenario.model.n
-        ports = setup.ports
-        ys, yo = ports.output_scaling()
-        inp = ports.input_for(scenario.law.command)
-        lim = scenario.data["limits"]
-        x0 = (ys * plant.y + yo)[2 * n:2 * n + scenario.model.m_pos]
-        self.task_limit = task_error_limit(scenario, x0)
-        self.cols = layout.layout(sizes_of(scenario.model), scenario.theta0.size)
-        self.conv = layout.conversions(ys, yo, inp.scale, inp.offset, self.task_limit[0],
-                                    lim["max_joint_speed_rad_s"], lim["max_abs_command"])
+        self.task_limit, self.cols, self.conv = native_loop.run_constants(scenario, setup,
+                                                                          plant)
         self.theta = scenario.theta0.astype(float).copy()
         self.theta_next = np.empty_like(self.theta)
         self.step_fn = native_loop.cycle_function(scenario, self.conv)

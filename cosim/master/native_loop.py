@@ -64,6 +64,21 @@ def unsupported(scenario: Scenario, plant) -> str | None:
     return None
 
 
+def run_constants(scenario: Scenario, setup, plant):
+    """(task-error limit, record layout, conv) of a run: what either loop needs before its
+    first step, from the plant's initial outputs (``plant.y``, read already)."""
+    n = scenario.model.n
+    ys, yo = setup.ports.output_scaling()
+    inp = setup.ports.input_for(scenario.law.command)
+    lim = scenario.data["limits"]
+    x0 = (ys * plant.y + yo)[2 * n:2 * n + scenario.model.m_pos]
+    task_limit = task_error_limit(scenario, x0)
+    cols = layout.layout(sizes_of(scenario.model), scenario.theta0.size)
+    conv = layout.conversions(ys, yo, inp.scale, inp.offset, task_limit[0],
+                              lim["max_joint_speed_rad_s"], lim["max_abs_command"])
+    return task_limit, cols, conv
+
+
 def fmu_calls(plant) -> FmuCalls:
     """The addresses and buffers of a :class:`~cosim.fmu.slave.CoSimPlant` for the block."""
     address = lambda function: ctypes.cast(function, ctypes.c_void_p).value  # noqa: E731
@@ -120,16 +135,7 @@ class NativeLoop:
         self.sc, self.plant, self.rec, self.metrics = scenario, plant, recorder, metrics
         self.flush_s = FLUSH_SECONDS
         self.on_flush = on_flush or (lambda rows, t_last: None)
-        n = scenario.model.n
-        ports = setup.ports
-        ys, yo = ports.output_scaling()
-        inp = ports.input_for(scenario.law.command)
-        lim = scenario.data["limits"]
-        x0 = (ys * plant.y + yo)[2 * n:2 * n + scenario.model.m_pos]
-        self.task_limit = task_error_limit(scenario, x0)
-        self.cols = layout.layout(sizes_of(scenario.model), scenario.theta0.size)
-        self.conv = layout.conversions(ys, yo, inp.scale, inp.offset, self.task_limit[0],
-                                       lim["max_joint_speed_rad_s"], lim["max_abs_command"])
+        self.task_limit, self.cols, self.conv = run_constants(scenario, setup, plant)
         self.theta = scenario.theta0.astype(float).copy()
         self.theta_next = np.empty_like(self.theta)
         self.cycle = NativeCycle(scenario.params, self.conv)
