@@ -23,11 +23,8 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
-import os
 import platform
 import re
-import shlex
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -39,6 +36,7 @@ from fmus import packaging, registry, sources, windows
 from fmus.archive import write_zip
 from fmus.description import model_description
 from fmus.variables import ModelTable, c_header, load_model, with_start_values
+from robocosim import compiler
 from robocosim.errors import BuildError
 
 __all__ = ["FMI_VERSIONS", "build_fmu", "find_compiler"]
@@ -55,28 +53,8 @@ GENERATORS = tuple(PACKAGE_DIR / name for name in (
     "license.py", "archive.py", "packaging.py", "windows.py"))
 CFLAGS = ("-Wall", "-Wextra", "-Werror", *sources.COMPILER_OPTIONS, "-shared", "-fPIC")
 COMPILE_TIMEOUT = 300.0
-
-
-def find_compiler() -> list[str]:
-    """The C compiler command: ``$CC`` if set, else ``cc`` or ``gcc`` on the PATH.
-
-    Raises
-    ------
-    robocosim.errors.BuildError
-        No compiler was found; the message says what to install.
-    """
-    cc = os.environ.get("CC", "").strip()
-    if cc:
-        command = shlex.split(cc)
-        if shutil.which(command[0]):
-            return command
-        raise BuildError(f"the C compiler $CC={cc!r} was not found: install it or unset CC")
-    for name in ("cc", "gcc"):
-        path = shutil.which(name)
-        if path:
-            return [path]
-    raise BuildError("no C compiler found (looked for $CC, cc, gcc): install gcc, "
-                     "e.g. `apt-get install gcc`")
+#: The C compiler command ($CC, cc or gcc), as for robocosim's own library.
+find_compiler = compiler.find_compiler
 
 
 def fmi_headers() -> Path:
