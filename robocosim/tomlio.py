@@ -1,8 +1,18 @@
-"""Reading and writing TOML with errors that name the file."""
+"""Reading and writing TOML with errors that name the file.
+
+:func:`load_toml` remembers what it parsed by the SHA-256 of the bytes (the last
+:data:`REMEMBERED` files): a file read again with the same bytes is not parsed again (a
+sweep's members read the same scenario, robot and port map TOMLs thousands of times), and
+any change of a byte parses it anew. Each call returns a table of its own, a copy of the
+one parsed, so that no caller sees another's changes.
+"""
 
 from __future__ import annotations
 
+import hashlib
+import pickle
 import sys
+from collections import OrderedDict
 from pathlib import Path
 from typing import Any
 
@@ -17,17 +27,29 @@ from robocosim import bounded
 
 #: The largest TOML file robocosim reads (bytes): a scenario, port map or robot TOML.
 MAX_TOML_BYTES = 16 * 1024 * 1024
+#: How many parsed files :func:`load_toml` remembers (the least recently read go first).
+REMEMBERED = 64
+_PARSED: OrderedDict[bytes, bytes] = OrderedDict()     # SHA-256 -> the table, pickled
 
 
 def load_toml(path: Path, error: type[Exception]) -> dict[str, Any]:
     """Parse ``path`` (a regular file of at most :data:`MAX_TOML_BYTES`); raise ``error``
-    naming the file (and line) on any problem."""
+    naming the file (and line) on any problem. Bytes parsed before are not parsed again
+    (see the module docstring)."""
     data = bounded.read_file(path, MAX_TOML_BYTES, error, "TOML file")
+    key = hashlib.sha256(data).digest()
+    if key in _PARSED:
+        _PARSED.move_to_end(key)
+        return pickle.loads(_PARSED[key])
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise error(f"{path}: cannot read it ({exc}); expected UTF-8 text") from None
-    return loads_toml(text, str(path), error)
+    table = loads_toml(text, str(path), error)
+    _PARSED[key] = pickle.dumps(table, protocol=pickle.HIGHEST_PROTOCOL)
+    while len(_PARSED) > REMEMBERED:
+        _PARSED.popitem(last=False)
+    return table
 
 
 def loads_toml(text: str, source: str, error: type[Exception]) -> dict[str, Any]:

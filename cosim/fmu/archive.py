@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import os
 import zipfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path, PurePosixPath
 
 from fmpy import platform, platform_tuple, read_model_description
 
-from cosim.fmu import scratch, xmlsafe, zipsafe
+from cosim.fmu import reuse, scratch, xmlsafe, zipsafe
 from cosim.fmu.zipsafe import unsafe_member  # noqa: F401 - the archive checks, for SSP files
-from fmus.registry import sha256_file as sha256_of
+from fmus.registry import built_here, sha256_file as sha256_of
 from robocosim.errors import FmuOpenError as FmuError
 
 
@@ -110,8 +110,29 @@ def read_info(path: str | os.PathLike) -> FmuInfo:
     FmuError
         The file is missing, not a zip, beyond a bound, has an unsafe or corrupt member, or
         its modelDescription.xml is missing, unsafe or invalid.
+
+    Notes
+    -----
+    Inside :func:`cosim.fmu.reuse.scope`, a description read earlier from the same bytes
+    (by SHA-256) is given back with this path instead of reading the archive again.
     """
     path = Path(path).resolve()
+    shared = reuse.current()
+    if shared is None:
+        return _read_info(path)
+    try:
+        before = sha256_of(path)
+    except OSError:
+        return _read_info(path)            # which says what is wrong with the file
+    if before in shared.infos:
+        return replace(shared.infos[before], path=path)
+    info = _read_info(path)
+    if info.sha256 == before:
+        shared.infos[before] = info
+    return info
+
+
+def _read_info(path: Path) -> FmuInfo:
     xml, names = _checked_xml(path)
     try:
         md = read_model_description(xmlsafe.as_archive(xml), validate=False)
@@ -206,6 +227,34 @@ def extract(info: FmuInfo) -> Path:
         remove(target)
         raise
     return target
+
+
+def unpack(info: FmuInfo) -> tuple[Path, bool]:
+    """The folder a plant of ``info`` runs from, and whether the plant owns it (removes it
+    with :func:`remove` when closed): :func:`extract`'s new folder, or inside
+    :func:`cosim.fmu.reuse.scope`, for an archive in the build record, the scope's folder
+    of that SHA-256, unpacked once.
+
+    Raises
+    ------
+    FmuError
+        As :func:`extract`; or, unpacking for the scope, the archive's SHA-256 is no longer
+        the one ``info`` was read from (the file changed in between).
+    """
+    shared = reuse.current()
+    if shared is None or not built_here(info.sha256):
+        return extract(info), True
+    folder = shared.folders.get(info.sha256)
+    if folder is None:
+        folder = extract(info)
+        now = sha256_of(info.path)
+        if now != info.sha256:
+            remove(folder)
+            raise FmuError(f"changed since its description was read (SHA-256 {info.sha256} "
+                           f"then, {now} now); expected the same archive: read it again",
+                           fmu=info.name)
+        shared.folders[info.sha256] = folder
+    return folder, False
 
 
 def _extract_member(archive: zipfile.ZipFile, member: zipfile.ZipInfo, target: Path,

@@ -17,7 +17,7 @@ import numpy as np
 from fmpy.fmi1 import FMICallException
 
 from cosim.fmu import logger
-from cosim.fmu.archive import FmuInfo, extract, remove
+from cosim.fmu.archive import FmuInfo, remove, unpack
 from robocosim.errors import FmuError, FmuOpenError
 
 WARNING, ERROR, FATAL = 1, 3, 4
@@ -55,7 +55,7 @@ class PlantInstance(ABC):
         self._fmu, self._fatal, self._error = None, False, False
         self._mark = 0                  # log lines before the current call (MessageLog.count)
         self._ports, self._parameters = (tuple(inputs), tuple(outputs)), dict(parameters or {})
-        self._dir = extract(info)
+        self._dir, self._owns_dir = unpack(info)
         try:
             self._load(instance_name)
             self._start(start_time)
@@ -220,7 +220,8 @@ class PlantInstance(ABC):
         """Free what the interface adds (the Model Exchange solver); nothing by default."""
 
     def close(self) -> None:
-        """Terminate and free the instance, remove its folder (idempotent).
+        """Terminate and free the instance, remove its folder unless it is a
+        :func:`cosim.fmu.reuse.scope`'s (idempotent).
 
         After an error status the instance is only freed, not terminated; after a fatal one
         the FMI standard allows no further call, not even a free: the instance is then leaked
@@ -240,9 +241,9 @@ class PlantInstance(ABC):
                     pass
         if not self._fatal:
             logger.release(self)
-        if self._dir is not None:
+        if self._dir is not None and self._owns_dir:
             remove(self._dir)
-            self._dir = None
+        self._dir = None
 
     def __enter__(self):
         return self

@@ -14,8 +14,6 @@ import os
 from pathlib import Path
 
 import numpy as np
-import pyarrow as pa
-import pyarrow.parquet as pq
 
 INTEGER_COLUMNS = {"step", "status", "projected"}
 
@@ -24,6 +22,8 @@ class Recorder:
     """Writes blocks of rows with the given columns (name -> unit) into ``folder``."""
 
     def __init__(self, folder: Path, columns: dict[str, str], rows: int = 8192):
+        import pyarrow as pa       # here: a run for its metrics alone (a sweep's) needs none
+
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.columns = list(columns)
@@ -38,12 +38,17 @@ class Recorder:
     def _column(values: np.ndarray, kind) -> pa.Array:
         """An Arrow array over a contiguous copy of ``values`` (``pa.array`` would import
         pandas, a hundred megabytes for nothing)."""
+        import pyarrow as pa
+
         dtype = np.int64 if kind == pa.int64() else np.float64
         data = np.ascontiguousarray(values, dtype=dtype)
         return pa.Array.from_buffers(kind, len(data), [None, pa.py_buffer(data)])
 
     def flush(self, rows: int) -> None:
         """Write the first ``rows`` rows of the block as the next part file."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
         if rows <= 0:
             return
         data = self.block[:rows]

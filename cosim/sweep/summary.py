@@ -2,13 +2,14 @@
 
 Each member runs on its worker with :func:`cosim.master.loop.run_metrics` (the loop and the
 metrics of a normal run, no run folder), and only its row travels back. Members go in batches
-of consecutive members (:func:`batch_size`), at most :data:`WINDOW` batches per worker in
-flight, so that neither the futures nor the rows of the whole sweep are ever held. Rows are
-written as they come, every :data:`CHUNK_ROWS` rows or :data:`PART_SECONDS`, as
-``OUT/results/part-NNNNNN.parquet`` (complete files only); at the end the parts become
-results.parquet and results.csv, sorted by index, and are removed. A batch lost with its
-worker (a crash of the FMU's binary) is tried again one member per task, so that only the
-member that crashes fails.
+of consecutive members (:func:`batch_size`: large while many are left, smaller towards the
+end), at most :data:`WINDOW` batches per worker in flight, so that neither the futures nor
+the rows of the whole sweep are ever held. Rows are written as they come, every
+:data:`CHUNK_ROWS` rows or :data:`PART_SECONDS`, as ``OUT/results/part-NNNNNN.parquet``
+(complete files only); at the end the parts become results.parquet and results.csv, sorted
+by index, and are removed. A batch lost with its worker (a crash of the FMU's binary) is
+tried again one member per task, so that only the member that crashes fails. The members of
+a batch share what they read (:func:`run_batch`).
 
 Resuming: a row of an earlier run into the same OUT (results.parquet, or parts left by a
 killed run) is reused when it comes from a run (its ``rows`` is set), its member id (index,
@@ -38,9 +39,11 @@ PARTS = "results"
 #: Rows per part file at most, and the longest wait between two part files (s).
 CHUNK_ROWS = 5000
 PART_SECONDS = 10.0
-#: Batches in flight per worker, and the most members in one batch.
+#: Batches in flight per worker; the most members in one batch; and the share of the
+#: members left that one batch takes at most, per worker (1 / SHARE).
 WINDOW = 4
-BATCH_MAX = 16
+BATCH_MAX = 64
+SHARE = 4
 #: Columns read from an earlier table to decide what it finished.
 KEY_COLUMNS = ["index", "member", "base_sha256", "status", "rows"]
 
@@ -85,11 +88,15 @@ def run_batch(batch: dict) -> list[dict]:
 
     ``batch`` has ``members`` (:class:`~cosim.sweep.definition.Member`) and ``base_sha256``
     (by base); each result has the ``row``, ``task_s`` (seconds for the member), ``pid`` and
-    ``ran`` (whether the run started).
+    ``ran`` (whether the run started). The members share one
+    :func:`cosim.fmu.reuse.scope`: an FMU is read and checked once per content, and the
+    bundled one (any FMU robocosim built) unpacked once, not once per member.
     """
+    from cosim.fmu import reuse
+
     out = []
-    for member in batch["members"]:
-        with ONE_AT_A_TIME:
+    with ONE_AT_A_TIME, reuse.scope():
+        for member in batch["members"]:
             t0 = time.perf_counter()
             outcome = _outcome(member)
             row = table_row(member, outcome, None)
@@ -236,15 +243,21 @@ def keep(sweep: Sweep, folder: Path, where: np.ndarray, parts: Parts) -> int:
 
 # -- running ---------------------------------------------------------------------------------
 
-def batch_size(tasks: int, workers: int) -> int:
-    """Members per task: enough that Dask's cost per task is small beside them, few enough
-    that every worker gets many batches (and a lost batch costs little)."""
-    return max(1, min(BATCH_MAX, tasks // (8 * max(1, workers))))
+def batch_size(left: int, workers: int) -> int:
+    """Members in the next batch, of ``left`` still to send: at most :data:`BATCH_MAX`, so
+    that Dask's cost per task and each batch's first reading of its FMU are small beside its
+    members (a 5 ms x 2 s member takes some 30 ms), and at most 1 / (:data:`SHARE` x
+    ``workers``) of those left, so that batches shrink towards the end of the sweep, every
+    worker stays busy until its last member, and a lost batch costs little."""
+    return max(1, min(BATCH_MAX, left // (SHARE * max(1, workers))))
 
 
-def _batches(members: list[Member], size: int, hashes: dict[str, str]):
-    for start in range(0, len(members), size):
+def _batches(members: list[Member], workers: int, hashes: dict[str, str]):
+    start = 0
+    while start < len(members):
+        size = batch_size(len(members) - start, workers)
         yield {"members": members[start:start + size], "base_sha256": hashes}
+        start += size
 
 
 def _serial(batches):
@@ -307,8 +320,7 @@ def collect(sweep: Sweep, folder: Path, client, workers: int, hashes: dict[str, 
     """Run ``members`` (in batches, on ``client`` or in this process when it is None),
     writing their rows as parts; the (seconds, first of its process) of each member that
     ran, as an (n, 2) array."""
-    size = batch_size(len(members), workers)
-    batches = _batches(members, size, hashes)
+    batches = _batches(members, workers, hashes)
     source = _serial(batches) if client is None else _on_dask(client, batches,
                                                              WINDOW * max(1, workers))
     timings = np.empty((len(members), 2))

@@ -29,7 +29,6 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-import scipy.linalg
 
 from controller.robots.data import FIRST_MOMENT, INERTIA, INERTIA_NAMES, MASS, MOMENT_NAMES
 from controller.robots.derive.structure import Structure
@@ -125,6 +124,8 @@ def base_columns(W: np.ndarray) -> tuple[list[int], np.ndarray]:
     if nonzero.size == 0:
         return [], np.zeros((0, W.shape[1]))
     scaled = W[:, nonzero] / norms[nonzero]
+    import scipy.linalg        # here: loading a derived robot (a sweep's member) needs none
+
     _, R, perm = scipy.linalg.qr(scaled, mode="economic", pivoting=True)
     diag = np.abs(np.diag(R))
     rank = int(np.sum(diag > RANK_TOLERANCE * diag[0]))
