@@ -144,6 +144,17 @@ def velocity_loop(alpha_P, servo: Servo, law: str = "velocity") -> TaskLoop:
     return TaskLoop(law, n, plant, F, np.hstack([alpha_P, I, Z]))
 
 
+def null_damping_matrix(J, K_null) -> np.ndarray:
+    """D = K_null - J^T (J K_null^-1 J^T)^-1 J, the transpose-Jacobian law's damping of s on
+    a redundant arm (controller/laws/kernels/redundancy.py); 0 for K_null = 0. It has no
+    task-space part in this model: D K_null^-1 J^T = 0."""
+    K_null = np.asarray(K_null, dtype=float)
+    if not np.any(K_null):
+        return np.zeros_like(K_null)
+    J = np.asarray(J, dtype=float)
+    return K_null - J.T @ np.linalg.solve(J @ np.linalg.solve(K_null, J.T), J)
+
+
 def task_gains(law: str, params, model, a_d, a_k, q):
     """(alpha P, Lam) of ``law`` at the configuration ``q`` (rad); Lam is None for
     velocity laws. See the module docstring for the table."""

@@ -7,7 +7,8 @@ parameters made here (the robot's data, then the gains in this order).
     controller1          tau = -K s + Y_d(q, qd, qr_d, qr_dd) ahat_d, (6)-(8), (11)-(13)
     controller2          the same with the mixed reference (a8) and (a10)
     estimated_inertia    tau = Y_d(q, qd, qr_d, qr_dd - lambda_c s) ahat_d, (21), (22)
-    transpose_jacobian   tau = -J_hat^T K J_hat s + Y_d ahat_d (Cheah et al. 2006)
+    transpose_jacobian   tau = -J_hat^T K J_hat s + Y_d ahat_d (Cheah et al. 2006); on a
+                         redundant arm also -N K_null N s, N = I - J_hat^+ J_hat
     velocity_controller1 qd_cmd = qr_d of (6), ahat_k by (13)              (Remark 3)
     velocity_controller2 qd_cmd = qr_d of (a8), ahat_k by (a10)            (Remark 3)
 """
@@ -27,7 +28,7 @@ GAINS_TJ = (gains.restate(gains.GAINS["K"], unit="N.s/m", kind=gains.Matrix("m")
             *gains.select("alpha", "beta", "Gamma_d"),
             gains.restate(gains.GAINS["Gamma_k"], meaning="kinematic adaptation gain of "
                           "ahat_k' = Gamma_k Y_k^T(q, qd) [(beta/alpha) dx' + dx]"),
-            *gains.select(*_TAIL))
+            *gains.select("K_null", *_TAIL))
 GAINS_V1 = gains.select("alpha", "beta", "Gamma_k", *_TAIL)
 GAINS_V2 = gains.select("alpha", "Gamma_k", *_TAIL)
 

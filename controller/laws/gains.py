@@ -17,6 +17,8 @@ import collections
 import dataclasses
 from typing import Any, Mapping
 
+import numpy as np
+
 from controller.laws import checks
 from robocosim.keys import REQUIRED, Fail, Key, Kind, Number
 
@@ -63,6 +65,12 @@ class ProjectionTable(Kind):
 #: Every gain a law of the paper takes.
 GAINS: dict[str, Key] = {g.name: g for g in (
     Key("K", Matrix("n"), "joint-space feedback gain of (11)", "N.m.s/rad"),
+    Key("K_null", Matrix("n", semi=True), "a redundant arm's (n > m) damping of s where "
+        "the transpose-Jacobian baseline's -J_hat^T K J_hat s leaves it undamped: -D s with "
+        "D = K_null - J_hat^T (J_hat K_null^-1 J_hat^T)^-1 J_hat (K_null positive definite; "
+        "with K_null = kappa M and K = kappa (J M^-1 J^T)^-1 the whole feedback is kappa M); "
+        "0 is the baseline as published; refused for a square task", "N.m.s/rad",
+        default=None, default_text="0 (the baseline as published)"),
     Key("lambda_c", Number(positive=True), "feedback rate of K = lambda_c M_hat(q), (21)",
         "1/s"),
     Key("alpha", Number(positive=True), "task-space error gain of the reference velocity, "
@@ -121,6 +129,8 @@ def build(params_type, gains: tuple[Key, ...], model, values: Mapping[str, Any],
     for g, v in zip(gains, checked):
         if g.name == "projection" and v is None:
             v = checks.projection(model.n_ak, None)
+        elif g.name == "K_null":
+            v = _null_damping(model, v, fail)
         elif g.name == "null_space" and v is None:
             try:
                 v = checks.redundancy(model.n, model.m, None)
@@ -128,6 +138,21 @@ def build(params_type, gains: tuple[Key, ...], model, values: Mapping[str, Any],
                 fail("null_space", str(exc))
         out.append(v)
     return params_type(model.data, *out)
+
+
+def _null_damping(model, value, fail):
+    """K_null: zeros when absent or 0; else positive definite, and refused on a square task
+    (J has no null space)."""
+    if value is None or not np.any(value != 0.0):
+        return np.zeros((model.n, model.n))
+    if model.m == model.n:
+        fail("K_null", f"a square task ({model.m} components on {model.n} joints) has no "
+                       "null space to damp; expected 0 or no K_null")
+    smallest = float(np.linalg.eigvalsh(value)[0])
+    if not smallest > 0.0:
+        fail("K_null", f"expected 0 or a positive definite matrix (its inverse weighs the "
+                       f"null space), smallest eigenvalue {smallest:g}")
+    return value
 
 
 def required(gains: tuple[Key, ...]) -> list[str]:

@@ -153,7 +153,7 @@ class NativeLaw:
         keep = {}
         law = RcLaw(law=code, p_d=self.p_d)
         task_space_K = code == LAWS["TransposeJacobian"][0]
-        for field, shape in (("K", (m, m) if task_space_K else (n, n)),
+        for field, shape in (("K", (m, m) if task_space_K else (n, n)), ("K_null", (n, n)),
                              ("Gamma_d", (self.p_d, self.p_d)), ("Gamma_k", (pk, pk))):
             if field in params._fields:
                 keep[field] = _matrix(params, field, getattr(params, field), shape)

@@ -71,10 +71,11 @@ KERNELS = {
 
 
 #: Fields of rc_law (c/laws.h), in order: "i" an int64, "f" a double, "p" a pointer.
-LAW_FIELDS = (("law", "i"), ("p_d", "i"), ("K", "p"), ("lambda_c", "f"), ("alpha", "f"),
-              ("beta", "f"), ("Gamma_d", "p"), ("Gamma_k", "p"), ("projection", "i"),
-              ("lower", "p"), ("upper", "p"), ("det_floor", "f"), ("posture", "i"),
-              ("k_null", "f"), ("q_posture", "p"), ("floor", "f"), ("damping", "f"))
+LAW_FIELDS = (("law", "i"), ("p_d", "i"), ("K", "p"), ("K_null", "p"), ("lambda_c", "f"),
+              ("alpha", "f"), ("beta", "f"), ("Gamma_d", "p"), ("Gamma_k", "p"),
+              ("projection", "i"), ("lower", "p"), ("upper", "p"), ("det_floor", "f"),
+              ("posture", "i"), ("k_null", "f"), ("q_posture", "p"), ("floor", "f"),
+              ("damping", "f"))
 
 
 class RcLaw(ctypes.Structure):

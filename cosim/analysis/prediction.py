@@ -110,13 +110,24 @@ def frozen_rates(scenario: Scenario, a_d, a_k, servo, qs) -> np.ndarray:
         for q in np.atleast_2d(qs)])
 
 
+def _tj_feedback(p, J, n: int) -> np.ndarray:
+    """J^T K J + D, the transpose-Jacobian law's feedback on s (D its null-space damping,
+    :func:`controller.linear.null_damping_matrix`; none on a square task)."""
+    feedback = J.T @ p.K @ J
+    if J.shape[0] < n:
+        feedback = feedback + linear.null_damping_matrix(J, p.K_null)
+    return feedback
+
+
 def rate_bound(scenario: Scenario, a_d, a_k, qs) -> dict | None:
     """Lyapunov bounds (1/s) over the configurations ``qs`` for torque laws, else None.
 
     s decays (in the M-norm) no slower than ``s_rate``: lambda_c exactly for the
     estimated-inertia law (V1' = -lambda_c s^T M s), min over q of lambda_min(K) /
     lambda_max(M) for Controllers I and II, of lambda_min(J^T K J) / lambda_max(M) for the
-    transpose-Jacobian baseline (0 on a redundant arm, whose J^T K J is singular).
+    transpose-Jacobian baseline, of lambda_min(J^T K J + D) / lambda_max(M) on a redundant
+    arm (D its null-space damping; 0 with K_null = 0, the baseline as published, whose
+    J^T K J is singular there).
     ``outer_rate`` is the kinematic loop's: alpha, or
     alpha min lambda_min(J J^T) for Controller II. ``rate`` is the smaller.
     """
@@ -131,10 +142,8 @@ def rate_bound(scenario: Scenario, a_d, a_k, qs) -> dict | None:
         outer = p.alpha * min(float(np.linalg.eigvalsh(J @ J.T)[0]) for J in jac)
     if law == "estimated_inertia":
         s_rate = p.lambda_c
-    elif law == "transpose_jacobian" and model.redundant:
-        s_rate = 0.0      # J^T K J is singular on J's null space: nothing damps s there
     elif law == "transpose_jacobian":
-        s_rate = min(float(np.linalg.eigvalsh(J.T @ p.K @ J)[0])
+        s_rate = min(float(np.linalg.eigvalsh(_tj_feedback(p, J, model.n))[0])
                      / float(np.linalg.eigvalsh(robots.inertia(tok, q, a_d))[-1])
                      for J, q in zip(jac, qs))
     else:

@@ -7,7 +7,9 @@ states (q, qd, qdd) and at the start:
 - Torque laws: an inner loop of s INNER times faster, kappa = INNER rate, the same in every
   direction at the circle's start q_s: Controller I and II, K = kappa M(q_s) (so that
   M^-1 K = kappa I there); the transpose-Jacobian baseline, the task-space
-  K = kappa (J M^-1 J^T)^-1 at q_s; the estimated-inertia law, lambda_c = kappa.
+  K = kappa (J M^-1 J^T)^-1 at q_s, and on a redundant arm the null-space damping
+  K_null = c kappa M(q_s), c from 1 down by SHRINK until the held check below passes; the
+  estimated-inertia law, lambda_c = kappa.
 - The adaptation, linearised about the circle with the regressors frozen: the dynamic
   estimates and s form M s' = -K s + Y_d a~, a~' = -Gamma_d Y_d^T s, whose natural
   frequencies are the square roots of the eigenvalues of M^-1 Y_d Gamma_d Y_d^T; the
@@ -20,9 +22,15 @@ states (q, qd, qdd) and at the start:
   sampled at STEP with the hold and no delay (the master's exchange order), must have every
   pole inside the disc of radius exp(-MARGIN alpha STEP) at every point of the circle and at
   the start (the error decays at no less than MARGIN of the designed rate in every
-  direction), and the sampled adaptive loop of s and a~_d (the hold on s's input, forward
+  direction); for the transpose-Jacobian law on a redundant arm, whose task-space model does
+  not see J's null space, also s's loop with the torque held, s+ = (I - h M^-1 F) s (F its
+  feedback J^T K J + D, on J_hat = J(q, a_k) and J(q, ahat_k(0))), inside the same disc at
+  every excited state (F is kappa M at q_s with c = 1; away from q_s and with J_hat off, a
+  constant task-space K is not); below c = NULL_FLOOR kappa is lowered instead; and
+  the sampled adaptive loop of s and a~_d (the hold on s's input, forward
   Euler on the estimates, as the law integrates them) no pole outside the unit disc. If a
-  check fails, kappa (torque laws) or gamma is lowered by SHRINK, down to KAPPA_FLOOR alpha;
+  check fails, kappa (torque laws), c or gamma is lowered by SHRINK, down to KAPPA_FLOOR
+  alpha;
   if none passes, the law is refused for this arm with the reason.
 """
 
@@ -49,6 +57,8 @@ SPEED, ACCEL = 0.5, 2.5
 REGULAR = 1e-3
 SHRINK = 0.7
 KAPPA_FLOOR = 2.0
+#: The smallest K_null, as a fraction of kappa M(q_s), tried before kappa is lowered.
+NULL_FLOOR = 0.01
 #: The laws of (a8) and (a10), whose task loop is alpha J J^T.
 MIXED = ("controller2", "velocity_controller2")
 #: How much slower than the inner loop (kappa, or the servo) the task loop's fastest
@@ -121,14 +131,26 @@ def _kinematic_gain(model, states, omega: float) -> np.ndarray:
 
 def _s_matrix(spec, model, q, M, gains: dict, a_k) -> np.ndarray:
     """-M^-1 (the law's feedback on s) at q with exact parameters: -M^-1 K (Controllers I
-    and II), -lambda_c I (estimated inertia), -M^-1 J^T K J (transpose Jacobian)."""
+    and II), -lambda_c I (estimated inertia), -M^-1 (J^T K J + D) (transpose Jacobian; D
+    its null-space damping, none on a square task)."""
     if spec.name == "estimated_inertia":
         return -float(gains["lambda_c"]) * np.eye(model.n)
     K = np.asarray(gains["K"], dtype=float)
     if spec.name == "transpose_jacobian":
         J = model.jacobian(q, a_k)
         K = J.T @ K @ J
+        if "K_null" in gains:
+            K = K + linear.null_damping_matrix(J, gains["K_null"])
     return -np.linalg.solve(M, K)
+
+
+def _held_radius(spec, model, states, Ms, gains: dict, estimates) -> float:
+    """The largest |z| of s's loop with the torque held over a step, I + h (-M^-1 F), along
+    ``states``, with F built on J(q, a) for each kinematic estimate a of ``estimates`` (the
+    true a_k and the start's: the law feeds back through J_hat)."""
+    return max(float(np.abs(np.linalg.eigvals(
+        np.eye(model.n) + STEP * _s_matrix(spec, model, q, M, gains, a))).max())
+        for (q, _, _), M in zip(states, Ms) for a in estimates)
 
 
 def _adaptive_radius(spec, model, states, Ms, gains: dict, a_k) -> float:
@@ -204,7 +226,7 @@ def _kinematic_radius(spec, model, states, gains: dict, a_k) -> float:
 
 
 def _gains(spec, model, a_d, a_k, q_s, states, Ms, kappa: float, alpha: float,
-           omega_d: float, omega_k: float) -> dict:
+           omega_d: float, omega_k: float, null_scale: float) -> dict:
     M_s = model.inertia(q_s, a_d)
     M_s = 0.5 * (M_s + M_s.T)
     J = model.jacobian(q_s, a_k)
@@ -214,6 +236,8 @@ def _gains(spec, model, a_d, a_k, q_s, states, Ms, kappa: float, alpha: float,
     if spec.name == "transpose_jacobian":
         task_mass = np.linalg.inv(J @ np.linalg.solve(M_s, J.T))
         values["K"] = (kappa * 0.5 * (task_mass + task_mass.T)).tolist()
+        if model.redundant:
+            values["K_null"] = (null_scale * kappa * M_s).tolist()
     else:
         values["K"] = (kappa * M_s).tolist()
     return {g.name: values[g.name] for g in spec.gains if g.name in values}
@@ -269,11 +293,13 @@ def dynamic_mismatch(spec) -> float:
     return EI_MISMATCH if spec.name == "estimated_inertia" else 1.0
 
 
-def choose(spec, model, a_d, a_k, q0, states, options, level: int = 0) -> Chosen:
+def choose(spec, model, a_d, a_k, q0, states, options, level: int = 0,
+           ahat_k=None) -> Chosen:
     """The gains of ``spec`` for ``model`` along the circle ``states`` (see the module
     docstring); ScenarioError when none pass the check. ``level`` k starts from gains
     LEVEL^k of the design's (kappa and both adaptations): what scenario init tries when the
-    run of the design's scenario does not converge."""
+    run of the design's scenario does not converge. ``ahat_k`` is the start's kinematic
+    estimate (the held check's second J_hat; a_k when None)."""
     asked = float(options.rate)
     mismatch = dynamic_mismatch(spec)
     q_s = states[0][0]
@@ -285,6 +311,9 @@ def choose(spec, model, a_d, a_k, q0, states, options, level: int = 0) -> Chosen
         kappa = min(kappa, EI_STEP_GAIN / STEP)
     kappa *= LEVEL ** level
     shrink_d = shrink_k = LEVEL ** level
+    null_scale = 1.0
+    held_checked = spec.name == "transpose_jacobian" and model.redundant
+    estimates = [a_k] if ahat_k is None else [a_k, np.asarray(ahat_k, float)]
     for _ in range(MAX_TRIES):
         # the velocity laws' inner loop is the plant's servo, in the frozen loop's model
         alpha, rate = _alpha(spec, model, a_k, circle, asked, kappa if torque else np.inf)
@@ -293,13 +322,19 @@ def choose(spec, model, a_d, a_k, q0, states, options, level: int = 0) -> Chosen
                                                          alpha, kappa, mismatch))
         Ms = [model.inertia(q, a_d) for q, _, _ in excited]
         gains = _gains(spec, model, a_d, a_k, q_s, excited, Ms, kappa, alpha,
-                       ADAPT_D * kappa * shrink_d, ADAPT_K * rate * shrink_k)
+                       ADAPT_D * kappa * shrink_d, ADAPT_K * rate * shrink_k, null_scale)
         radius = _largest_pole(spec, model, a_d, a_k, gains, qs)
+        held = (_held_radius(spec, model, excited, Ms, gains, estimates) if held_checked
+                else 0.0)
         adaptive = (_adaptive_radius(spec, model, excited, Ms, gains, a_k)
                     if spec.adapts_dynamics else 0.0)
         kinematic = _kinematic_radius(spec, model, excited, gains, a_k)
-        if radius <= bound and adaptive <= 1.0 + 1e-9 and kinematic <= 1.0 + 1e-9:
+        if (radius <= bound and held <= bound and adaptive <= 1.0 + 1e-9
+                and kinematic <= 1.0 + 1e-9):
             inner = f"kappa {kappa:.3g} /s, " if torque else ""
+            if held_checked:
+                inner += (f"K_null = {null_scale:.3g} kappa M(q_s) (s's held loop within "
+                          f"|z| <= {held:.4f}), ")
             slow = (f" (alpha J J^T from {rate:.3g} /s: its spread keeps the fastest below "
                     f"1/{SEPARATION:g} of the inner loop)" if rate < asked * (1 - 1e-9) else "")
             note = (f"gains by the linear analysis: task rate {rate:.3g} /s{slow}, "
@@ -313,6 +348,15 @@ def choose(spec, model, a_d, a_k, q0, states, options, level: int = 0) -> Chosen
                         f"{STEP} s has a pole of magnitude {radius:.4f} somewhere on the "
                         f"circle, above the bound {bound:.4f}")
             kappa *= SHRINK
+        elif held > bound:
+            if null_scale * SHRINK >= NULL_FLOOR:
+                null_scale *= SHRINK
+            elif kappa * SHRINK < KAPPA_FLOOR * asked:
+                _refuse(spec, model, asked, f"its loop of s with the torque held has a pole "
+                        f"of magnitude {held:.4f}, above the bound {bound:.4f}, at every "
+                        f"K_null down to {NULL_FLOOR:g} kappa M")
+            else:
+                kappa, null_scale = kappa * SHRINK, 1.0
         elif adaptive > 1.0 + 1e-9:
             shrink_d *= SHRINK
         else:

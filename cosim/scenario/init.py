@@ -187,15 +187,6 @@ def _turn(R, angle: float) -> np.ndarray:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]) @ R
 
 
-def refusal(spec, model) -> str | None:
-    """Why ``spec`` is not offered for ``model`` at all, or None."""
-    if spec.name == "transpose_jacobian" and model.redundant:
-        return (f"its feedback J_hat^T K J_hat s has rank {model.m} on the {model.n} joints "
-                f"of a redundant arm: s in the null space of J is not damped, so the "
-                f"self-motion drifts (the paper's baseline is for m = n)")
-    return None
-
-
 def scenario(model, robot_ref: str, plant_fmu: str, ports: str, options: InitOptions,
              level: int = 0) -> dict:
     """The scenario table (to be written as TOML); ``level`` as in
@@ -206,10 +197,6 @@ def scenario(model, robot_ref: str, plant_fmu: str, ports: str, options: InitOpt
         raise ScenarioError(f"--law: unknown law {options.law!r}; expected one of "
                             f"{sorted(laws.LAWS)}")
     spec = laws.get(options.law)
-    why = refusal(spec, model)
-    if why is not None:
-        raise ScenarioError(f"scenario init: {spec.name} is not offered for {model.name}: "
-                            f"{why}")
     a_d, a_k = model.true_parameters()
     q_c, center, radius, R_c, path = circle(model, a_k)
     offset = min(options.offset, 0.5 * radius)
@@ -228,7 +215,7 @@ def scenario(model, robot_ref: str, plant_fmu: str, ports: str, options: InitOpt
     signs = np.array([1.0 if i % 2 == 0 else -1.0 for i in range(model.n_ak)])
     ahat_k = a_k * (1.0 + options.kinematic_error * signs)
     chosen = design.choose(spec, model, a_d, a_k, q0, path_states(model, path, radius, a_k),
-                           options, level)
+                           options, level, ahat_k)
     law = {"name": spec.name, **chosen.gains}
     if model.redundant:
         law["null_space"] = {"kind": "posture", "gain": NULL_GAIN,

@@ -131,8 +131,8 @@ def _variables_toml(spec: ControllerSpec, rows: list[dict]) -> str:
 def _config_h(spec: ControllerSpec) -> str:
     law = spec.law
     kind = {Circle: "CIRCLE", PointToPoint: "POINT_TO_POINT", type(None): "INPUTS"}
-    checks = [f"#define LAW_CHECKS_{name.upper()}" for name in ("K", "Gamma_d")
-              if name in law.gain_names]
+    checks = [f"#define LAW_CHECKS_{name.upper()}" for name in ("K", "Gamma_d", "K_null")
+              if name in law.gain_names and (name != "K_null" or spec.model.redundant)]
     return "\n".join([
         # no name or path from the user in a C comment (robocosim/names.py): variables.toml
         # and modelDescription.xml say which scenario and robot this is

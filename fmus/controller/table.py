@@ -211,10 +211,13 @@ def _matrix(name: str, value: np.ndarray, field: str, text: str, unit=None) -> l
 def gains(spec: LawSpec, params) -> list[dict]:
     """The law's gains (``spec.gains``) as parameters: a number with its bounds and unit, a
     matrix one entry each (row-major in C), the projection as :func:`projection`, a
-    redundant arm's null-space term as :func:`null_space`."""
+    redundant arm's null-space term as :func:`null_space` (and K_null, the baseline's
+    null-space damping, only on a redundant arm)."""
     rows = []
     for key in spec.gains:
         value, field = getattr(params, key.name), f"gains.{key.name}"
+        if key.name == "K_null" and not params.null_space.enabled:
+            continue  # a square task: no null space, no term (the law does not read it)
         if isinstance(key.kind, Matrix):
             rows += _matrix(key.name, value, field, key.meaning, key.unit or None)
         elif isinstance(key.kind, ProjectionTable):

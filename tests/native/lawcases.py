@@ -61,6 +61,8 @@ def gains(arm: Arm, law: str, rng) -> dict:
               "lambda_c": float(rng.uniform(2.0, 20.0)), "alpha": float(rng.uniform(2.0, 20.0)),
               "beta": float(rng.uniform(0.0, 1.0)), "Gamma_d": _spd(rng, arm.a_d.size, 50.0),
               "Gamma_k": _spd(rng, arm.a_k.size, 50.0)}
+    # the baseline's null-space damping: a square task has none
+    values["K_null"] = _spd(rng, d.n, 10.0) if m < d.n else 0.0
     return {g: values[g] for g in GAINS[law]}
 
 

@@ -143,6 +143,37 @@ def test_a_redundant_arm_with_the_posture_term_replays_to_the_bit(tmp_path, tmp_
                                              "null_space.posture[1]"]
 
 
+def test_the_baseline_on_a_redundant_arm_replays_with_its_null_space_damping(
+        tmp_path, tmp_path_factory, monkeypatch):
+    sc = derived.scenario(tmp_path_factory, "panda", "transpose_jacobian", 10.0, run_for=0.5)
+    n = sc.model.n
+    assert np.linalg.eigvalsh(sc.params.K_null)[0] > 0
+    assert replay(sc, "3.0", tmp_path, monkeypatch) > 50
+    rows = [r for r in table.gains(sc.law, sc.params) if r["name"].startswith("K_null[")]
+    assert len(rows) == n * n and rows[1]["c_field"] == "gains.K_null[1]"
+    # a K_null that is neither 0 nor positive definite is refused when initialisation ends
+    path = tmp_path / "fmu" / next(p.name for p in (tmp_path / "fmu").glob("*.fmu"))
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU3Slave(guid=md.guid, unzipDirectory=extract(str(path), str(tmp_path / "x3")),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="c")
+    messages = []
+    fmu.instantiate(loggingOn=True, logMessage=lambda *a: messages.append(a[-1].decode()))
+    fmu.enterInitializationMode(startTime=sc.start_time)
+    fmu.setFloat64([vr["K_null[1,1]"]], [-5.0])
+    with pytest.raises(Exception, match="fmi3ExitInitializationMode"):
+        fmu.exitInitializationMode()
+    assert any("K_null: expected a positive definite matrix" in m for m in messages), messages
+    fmu.freeInstance()
+
+
+def test_a_square_task_s_controller_fmu_has_no_null_space_damping(tmp_path):
+    spec = controller_spec(scenarios.load("transpose_jacobian"))
+    config = (write_model_folder(spec, tmp_path / "a") / "config.h").read_text()
+    assert "LAW_CHECKS_K_NULL" not in config
+    assert not any(r["name"].startswith("K_null") for r in table.gains(spec.law, spec.params))
+
+
 def test_the_model_folder_holds_the_c_laws_and_the_robot_s_tables(tmp_path):
     from controller.native import build
 

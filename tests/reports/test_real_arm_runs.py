@@ -5,8 +5,8 @@ What a pose task changes: the task error has rows in m and rows in rad, the line
 works in the m task coordinates, and every figure, floor and metric in mm is of the position
 rows alone; the orientation error gets its own figure in mrad. What redundancy changes: the
 linear model is m-dimensional while q has n > m entries; Controller I's K acts on all n
-joints of s, so its V1 bound on s stays positive (the transpose-Jacobian law, whose J^T K J
-is singular there, is not offered for a redundant arm).
+joints of s, so its V1 bound on s stays positive (the transpose-Jacobian law's J^T K J is
+singular there; its bound is positive only with its null-space damping K_null).
 """
 
 from __future__ import annotations

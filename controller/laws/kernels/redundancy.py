@@ -92,3 +92,35 @@ def acceleration(F, J_dot, g, xr_d_dot, nu, nu_dot):
     Jdt_g = matvec(J_dot, rmatvec(F.J, g))      # J' J^T g
     rhs = xr_d_dot - matvec(J_dot, nu) - matvec(F.J, nu_dot) - (Jdt_g + Jt_g)
     return rmatvec(J_dot, g) + rmatvec(F.J, cholesky_solve(F.L, rhs)) + nu_dot
+
+
+
+@jit
+def is_zero(A):
+    """Whether every entry of A is 0."""
+    for i in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            if A[i, j] != 0.0:
+                return False
+    return True
+
+
+@jit
+def null_damping(J, K_null, s):
+    """D s with D = K_null - J^T (J K_null^-1 J^T)^-1 J = K_null N_K, N_K = I - K_null^-1
+    J^T (J K_null^-1 J^T)^-1 J: K_null's damping on the null space of J in the metric of
+    K_null^-1 (symmetric positive semidefinite, zero on range(K_null^-1 J^T)). With
+    K_null = kappa M and a task gain kappa (J M^-1 J^T)^-1, J^T K J + D = kappa M. nan when
+    K_null or J K_null^-1 J^T is not positive definite."""
+    m, n = J.shape
+    Lk, ok = cholesky(K_null)
+    if not ok:
+        return np.full(n, np.nan)
+    X = np.empty((m, n))
+    for i in range(m):
+        X[i, :] = cholesky_solve(Lk, J[i, :])
+    La, ok = cholesky(matmul_t(J, X))
+    if not ok:
+        return np.full(n, np.nan)
+    g = cholesky_solve(La, matvec(J, s))
+    return matvec(K_null, s) - rmatvec(J, g)

@@ -65,7 +65,7 @@ def _singular(q, qd, dx, dx_dot, ahat_k, J_hat, det, restored):
 
 
 @jit
-def _square(robot):
+def square_task(robot):
     return robot.m_pos + 3 * robot.orient == robot.n
 
 
@@ -79,7 +79,7 @@ def inverse_reference(robot, proj, red, alpha, beta, Gamma_k, ahat_k_in, y, r, r
     x_d, xd_d, xdd_d = reference(robot, r)
     ahat_k, restored = restore(robot, proj, q, ahat_k_in)
     dx, dx_dot = task_error(robot, x, xd, x_d, xd_d)
-    if _square(robot):
+    if square_task(robot):
         J_hat, LU, piv, det, singular = factor_jacobian(robot, q, ahat_k)
         if singular:
             return _singular(q, qd, dx, dx_dot, ahat_k, J_hat, det, restored)
@@ -117,7 +117,7 @@ def mixed_reference(robot, proj, red, alpha, Gamma_k, ahat_k_in, y, r, accelerat
     x_d, xd_d, xdd_d = reference(robot, r)
     ahat_k, restored = restore(robot, proj, q, ahat_k_in)
     dx, dx_dot = task_error(robot, x, xd, x_d, xd_d)
-    if _square(robot):
+    if square_task(robot):
         J_hat, LU, piv, det, singular = factor_jacobian(robot, q, ahat_k)
         if singular:
             return _singular(q, qd, dx, dx_dot, ahat_k, J_hat, det, restored)

@@ -23,12 +23,14 @@ typedef struct rc_law_scratch {
     double *J, *J_dot, *J_a;            /* (m,n) J_hat, J_hat', J(q, ahat_k') */
     double *qr_d, *qr_dd, *s;           /* (n,) */
     double *nu, *nu_dot;                /* (n,) the null-space term */
-    double *n1, *n2, *n3;               /* (n,) temporaries */
+    double *n1, *n2, *n3, *n4, *n5;     /* (n,) temporaries */
     double *Y_k;                        /* (m,pk) */
     double *Y_d;                        /* (n,pd) */
     double *k1, *k2, *k3, *k4, *k5;     /* (pk,) temporaries */
     double *d1, *d2;                    /* (pd,) temporaries */
     double *J_p, *J_i;                  /* (m,n) the projection's J(q, a) and dJ/da_i */
+    double *K_l;                        /* (n,n) Cholesky factor of K_null */
+    double *J_k;                        /* (m,n) J K_null^-1 */
 } rc_law_scratch;
 
 /* The doubles the layout takes; with work non-NULL, ls's arrays point into it. */
@@ -53,6 +55,8 @@ void rc_mat_vec(int64_t rows, int64_t cols, const double *A, const double *x, do
 void rc_mat_t_vec(int64_t rows, int64_t cols, const double *A, const double *x, double *out);
 int rc_cholesky(int64_t m, const double *A, double *L);
 void rc_cholesky_solve(int64_t m, const double *L, const double *b, double *x);
+/* the same for any m, with y (m,) the caller's */
+void rc_cholesky_solve_work(int64_t m, const double *L, const double *b, double *x, double *y);
 void rc_mat_mat_t(int64_t rows, int64_t inner, int64_t cols, const double *A, const double *B,
                   double *out);
 /* numpy's maximum and minimum (numba's: nan first, then a >= b or a <= b). */
@@ -84,6 +88,12 @@ void rc_redundant_acceleration(int64_t m, int64_t n, const rc_factored *F,
                                const double *J_dot, const double *g, const double *xr_d_dot,
                                const double *nu, const double *nu_dot, double *out,
                                const rc_law_scratch *ls);
+/* 1 when every one of the count entries of A is 0 */
+int rc_is_zero(int64_t count, const double *A);
+/* out = (K_null - J^T (J K_null^-1 J^T)^-1 J) s, nan when a factor is not positive definite
+ * (redundancy.py, null_damping); uses ls->K_l, J_k, n4, n5 */
+void rc_null_damping(int64_t m, int64_t n, const double *J, const double *K_null,
+                     const double *s, double *out, const rc_law_scratch *ls);
 
 /* reference.c (reference.py, common.py) */
 void rc_inverse_reference(const rc_robot *d, const rc_law *p, const double *ahat_k_in,

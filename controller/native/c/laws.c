@@ -14,10 +14,10 @@ int64_t rc_law_carve(const rc_robot *d, double *work, rc_law_scratch *ls)
     const int64_t robot_size = rc_layout(d, NULL, &robot);
     double **arrays[] = {&ls->ahat_k, &ls->ahat_k_dot, &ls->J, &ls->J_dot, &ls->J_a,
                          &ls->qr_d, &ls->qr_dd, &ls->s, &ls->nu, &ls->nu_dot, &ls->n1, &ls->n2,
-                         &ls->n3, &ls->Y_k, &ls->Y_d, &ls->k1, &ls->k2, &ls->k3, &ls->k4,
-                         &ls->k5, &ls->d1, &ls->d2, &ls->J_p, &ls->J_i};
-    const int64_t sizes[] = {pk, pk, m * n, m * n, m * n, n, n, n, n, n, n, n, n, m * pk,
-                             n * pd, pk, pk, pk, pk, pk, pd, pd, m * n, m * n};
+                         &ls->n3, &ls->n4, &ls->n5, &ls->Y_k, &ls->Y_d, &ls->k1, &ls->k2,
+                         &ls->k3, &ls->k4, &ls->k5, &ls->d1, &ls->d2, &ls->J_p, &ls->J_i, &ls->K_l, &ls->J_k};
+    const int64_t sizes[] = {pk, pk, m * n, m * n, m * n, n, n, n, n, n, n, n, n, n, n, m * pk,
+                             n * pd, pk, pk, pk, pk, pk, pd, pd, m * n, m * n, n * n, m * n};
     int64_t offset = robot_size;
     if (work != NULL)
         ls->robot = work;
@@ -173,8 +173,14 @@ RC_API int64_t rc_transpose_jacobian(const rc_robot *d, const rc_law *p, const d
     rc_mat_vec(m, m, p->K, Js, KJs);
     rc_mat_t_vec(m, n, ls.J, KJs, ls.n1);
     rc_mat_vec(n, p->p_d, ls.Y_d, theta, ls.n2);
+    if (m == n || rc_is_zero(n * n, p->K_null)) {
+        for (int64_t i = 0; i < n; i++)
+            u[i] = -ls.n1[i] + ls.n2[i];             /* -J_hat^T K J_hat s + Y_d ahat_d */
+        return finish_torque(d, p, &ref, theta, ls.Y_d, h, u, theta_next, diag, &ls);
+    }
+    rc_null_damping(m, n, ls.J, p->K_null, ls.s, ls.n3, &ls);  /* the redundant arm's D s */
     for (int64_t i = 0; i < n; i++)
-        u[i] = -ls.n1[i] + ls.n2[i];                 /* -J_hat^T K J_hat s + Y_d ahat_d */
+        u[i] = -ls.n1[i] - ls.n3[i] + ls.n2[i];
     return finish_torque(d, p, &ref, theta, ls.Y_d, h, u, theta_next, diag, &ls);
 }
 
@@ -228,7 +234,7 @@ RC_API int64_t rc_law_step(const rc_robot *d, const rc_law *p, const double *the
 }
 
 #define RC_LAW_FIELDS(X)                                                                   \
-    X(law) X(p_d) X(K) X(lambda_c) X(alpha) X(beta) X(Gamma_d) X(Gamma_k) X(projection)    \
+    X(law) X(p_d) X(K) X(K_null) X(lambda_c) X(alpha) X(beta) X(Gamma_d) X(Gamma_k) X(projection)    \
     X(lower) X(upper) X(det_floor) X(posture) X(k_null) X(q_posture) X(floor) X(damping)
 
 #define RC_LAW_OFFSET(field) (int64_t)offsetof(rc_law, field),

@@ -45,6 +45,7 @@ typedef struct rc_law {
     int64_t law;              /* RC_CONTROLLER1 ... */
     int64_t p_d;              /* ahat_d entries in theta: d->pd, or 0 (kinematic schemes) */
     const double *K;          /* (n,n) N.m.s/rad; (m,m) N.s/m for transpose_jacobian */
+    const double *K_null;     /* (n,n) N.m.s/rad, transpose_jacobian on a redundant arm */
     double lambda_c;          /* 1/s, estimated_inertia (21) */
     double alpha;             /* 1/s, (6) or (a8) */
     double beta;              /* weight of dx' in (13) */

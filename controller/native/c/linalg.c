@@ -132,6 +132,11 @@ int rc_cholesky(int64_t m, const double *A, double *L)
 void rc_cholesky_solve(int64_t m, const double *L, const double *b, double *x)
 {
     double y[RC_MAX_TASK];
+    rc_cholesky_solve_work(m, L, b, x, y);
+}
+
+void rc_cholesky_solve_work(int64_t m, const double *L, const double *b, double *x, double *y)
+{
     for (int64_t i = 0; i < m; i++) {
         double acc = b[i];
         for (int64_t k = 0; k < i; k++)

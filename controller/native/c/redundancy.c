@@ -85,3 +85,35 @@ void rc_redundant_acceleration(int64_t m, int64_t n, const rc_factored *F,
     for (int64_t j = 0; j < n; j++)
         out[j] = n1[j] + n2[j] + nu_dot[j];
 }
+
+int rc_is_zero(int64_t count, const double *A)
+{
+    for (int64_t k = 0; k < count; k++)
+        if (A[k] != 0.0)
+            return 0;
+    return 1;
+}
+
+void rc_null_damping(int64_t m, int64_t n, const double *J, const double *K_null,
+                     const double *s, double *out, const rc_law_scratch *ls)
+{
+    double A[RC_MAX_TASK * RC_MAX_TASK], La[RC_MAX_TASK * RC_MAX_TASK];
+    double Js[RC_MAX_TASK], g[RC_MAX_TASK];
+    if (!rc_cholesky(n, K_null, ls->K_l)) {
+        rc_fill(out, n, NAN);
+        return;
+    }
+    for (int64_t i = 0; i < m; i++)                               /* X = J K_null^-1 */
+        rc_cholesky_solve_work(n, ls->K_l, J + i * n, ls->J_k + i * n, ls->n4);
+    rc_mat_mat_t(m, n, m, J, ls->J_k, A);                         /* J K_null^-1 J^T */
+    if (!rc_cholesky(m, A, La)) {
+        rc_fill(out, n, NAN);
+        return;
+    }
+    rc_mat_vec(m, n, J, s, Js);
+    rc_cholesky_solve(m, La, Js, g);
+    rc_mat_vec(n, n, K_null, s, ls->n4);
+    rc_mat_t_vec(m, n, J, g, ls->n5);
+    for (int64_t j = 0; j < n; j++)
+        out[j] = ls->n4[j] - ls->n5[j];
+}

@@ -6,7 +6,7 @@
 #include "model.h"
 
 #define MAX2(a, b) ((a) > (b) ? (a) : (b))
-#define MAXN MAX2(MAX2(RC_PD, RC_PK), LAW_K_SIZE)
+#define MAXN MAX2(MAX2(RC_PD, RC_PK), MAX2(LAW_K_SIZE, RC_N))
 #define JACOBI_SWEEPS 60
 
 /* Zero a[p][q] of the symmetric n x n matrix a by one Jacobi rotation. */
@@ -65,6 +65,14 @@ static bool check_gain(const char *name, int n, const double A[], bool semi, cha
     return false;
 }
 
+#ifdef LAW_CHECKS_K_NULL
+static bool all_zero(int count, const double A[]) {
+    for (int i = 0; i < count; i++)
+        if (A[i] != 0.0) return false;
+    return true;
+}
+#endif
+
 static bool check_box(const ModelData *m, char *message, size_t size) {
     for (int i = 0; i < RC_PK; i++) {
         if (m->projection_lower[i] <= m->projection_upper[i]) continue;
@@ -80,6 +88,11 @@ bool checkParameters(const ModelData *m, char *message, size_t size) {
     const LawGains *g = &m->gains;
 #ifdef LAW_CHECKS_K
     if (!check_gain("K", LAW_K_SIZE, g->K, false, message, size)) return false;
+#endif
+#ifdef LAW_CHECKS_K_NULL
+    /* 0 (the baseline as published) or positive definite (its inverse weighs the null space) */
+    if (!all_zero(RC_N * RC_N, g->K_null) &&
+        !check_gain("K_null", RC_N, g->K_null, false, message, size)) return false;
 #endif
 #ifdef LAW_CHECKS_GAMMA_D
     if (!check_gain("Gamma_d", RC_PD, g->Gamma_d, true, message, size)) return false;

@@ -4,7 +4,8 @@
  *   LAW_CODE         the law of laws.h (RC_CONTROLLER1, ...)
  *   LAW_P_D          the dynamic estimates in theta (RC_PD, or 0 for the kinematic schemes)
  *   LAW_K_SIZE       the size of K (RC_N, or RC_M for the transpose-Jacobian baseline)
- *   LAW_CHECKS_K, LAW_CHECKS_GAMMA_D   the matrix gains the law has (besides Gamma_k)
+ *   LAW_CHECKS_K, LAW_CHECKS_GAMMA_D, LAW_CHECKS_K_NULL   the matrix gains the law has
+ *                    (besides Gamma_k)
  *   TRAJECTORY_CIRCLE, TRAJECTORY_POINT_TO_POINT or TRAJECTORY_INPUTS
  * The robot's sizes (RC_N, RC_M, RC_NX, RC_PK, RC_PD, RC_WORK) come from robot_data.h. */
 #ifndef CONTROLLER_DATA_H
@@ -28,6 +29,8 @@
 /* The gains of every law (each law has its own; row-major matrices). */
 typedef struct {
     double K[LAW_K_SIZE * LAW_K_SIZE];         /* joint (N.m.s/rad) or task (N.s/m) gain */
+    double K_null[RC_N * RC_N];                /* N.m.s/rad, the transpose-Jacobian law's
+                                                  null-space damping (0 unless redundant) */
     double lambda_c;                           /* 1/s, estimated-inertia feedback (21) */
     double alpha;                              /* 1/s */
     double beta;                               /* weight of dx' in (13), in [0, 1] */

@@ -29,7 +29,7 @@ void initialize(ModelData *m) {
 static rc_law law_of(const ModelData *m) {
     const LawGains *g = &m->gains;
     return (rc_law){
-        .law = LAW_CODE, .p_d = LAW_P_D, .K = g->K, .lambda_c = g->lambda_c,
+        .law = LAW_CODE, .p_d = LAW_P_D, .K = g->K, .K_null = g->K_null, .lambda_c = g->lambda_c,
         .alpha = g->alpha, .beta = g->beta, .Gamma_d = g->Gamma_d, .Gamma_k = g->Gamma_k,
         .projection = g->projection.enabled, .lower = m->lower, .upper = m->upper,
         .det_floor = g->projection.det_floor, .posture = g->null_space.kind,

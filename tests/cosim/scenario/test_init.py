@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import re
+import tomllib
 
 import numpy as np
 import pytest
@@ -133,12 +134,19 @@ def test_a_task_singular_everywhere_is_refused_at_derive_time(tmp_path):
                tmp_path / "robot")
 
 
-def test_the_transpose_jacobian_law_is_not_offered_for_a_redundant_arm(tmp_path, capsys):
+def test_the_transpose_jacobian_law_damps_a_redundant_arms_null_space_and_converges(
+        tmp_path):
+    """elbow3r with the task x, z (3 joints, m = 2): the baseline's J^T K J s leaves one
+    direction of s undamped; scenario init adds K_null = kappa M(q_s), positive definite,
+    and the run converges."""
     folder = export(description.read(DESCRIPTIONS / "elbow3r.toml",
                                      Options(task=("x", "z"))), tmp_path / "redundant")
-    message = refused(capsys, folder, "transpose_jacobian", tmp_path / "s.toml")
-    assert re.search(r"transpose_jacobian is not offered for .*: its feedback J_hat\^T K "
-                     r"J_hat s has rank 2 on the 3 joints", message), message
+    init(folder, "transpose_jacobian", tmp_path / "s.toml")
+    law = tomllib.loads((tmp_path / "s.toml").read_text())["law"]
+    K_null = np.asarray(law["K_null"])
+    assert K_null.shape == (3, 3) and np.linalg.eigvalsh(K_null)[0] > 0
+    ok, start, tail, status = judged(tmp_path / "s.toml", tmp_path / "run")
+    assert ok, (status, start, tail)
 
 
 def test_a_law_that_does_not_converge_is_refused_with_each_try(tmp_path, monkeypatch,
