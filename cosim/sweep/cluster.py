@@ -8,8 +8,9 @@ A crash of an FMU's binary kills the worker process running it. The local cluste
 therefore hands each worker one member at a time (``worker-saturation`` 1.0: no member waits
 in a worker's queue, where its death would take it down too) and gives a member whose worker
 died one more try (``allowed-failures`` 1); after that the member is a failed row. Its
-workers do not profile themselves (:data:`SCHEDULER_CONFIG`; on a cluster of your own, the
-preload :mod:`cosim.sweep.preload` stops the profiler of each worker).
+workers do not profile themselves, and its processes look at their event loops, their CPU
+and their memory less often than Dask's defaults (:data:`SCHEDULER_CONFIG`; on a cluster of
+your own, the preload :mod:`cosim.sweep.preload` does the same in each worker).
 """
 
 from __future__ import annotations
@@ -22,12 +23,19 @@ from typing import Any, Iterator
 
 from robocosim.errors import ClusterError
 
-#: Settings of the local cluster (see the module docstring); its workers' statistical
+#: Settings of the local cluster (see the module docstring). Its workers' statistical
 #: profiler is off: its history (call trees over the last hour) grows by some 20 kB per
-#: member, and its sampling every 10 ms takes a share of the cores.
+#: member, and its sampling every 10 ms takes a share of the cores. The event loop's tick
+#: (20 ms by default), the system monitor (0.5 s) and the memory monitor (0.1 s) run every
+#: 1 s, 5 s and 1 s: at Dask's defaults an idle cluster of 2 workers takes some 8 % of a
+#: core (4 % in the client's process, which holds the scheduler and the nannies), 1.3 % at
+#: these; the tick still tells a loop blocked for 3 s, and the memory limits still act.
 SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0,
                     "distributed.scheduler.allowed-failures": 1,
-                    "distributed.worker.profile.enabled": False}
+                    "distributed.worker.profile.enabled": False,
+                    "distributed.admin.tick.interval": "1s",
+                    "distributed.admin.system-monitor.interval": "5s",
+                    "distributed.worker.memory.monitor-interval": "1s"}
 
 
 @dataclass(frozen=True)
