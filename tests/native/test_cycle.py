@@ -19,6 +19,10 @@ from tests.native.conftest import derived_arm
 
 ARMS = ("planar2r", "ur5", "panda")
 ROWS = 6
+#: The numba cycle's own source run by Python around the compiled law kernels (the laws are
+#: held to the C laws in test_laws.py): the glue is compared here without compiling a cycle
+#: per law; tests/cosim/master/test_own_law.py runs the compiled cycle on a law of a user's.
+REFERENCE = numba_cycle.cycle.py_func
 
 
 def _conv(law, rng, limits=(np.inf, np.inf, np.inf)):
@@ -55,7 +59,7 @@ def run_both(case, conv, y_raw):
                 cyc._work.fill(np.nan)
                 status = cyc.cycle(theta, nxt, y_raw, u_raw, rec, row, lawcases.H)
             else:
-                status = numba_cycle.cycle(case.params, conv, theta, nxt, y_raw, u_raw, rec,
+                status = REFERENCE(case.params, conv, theta, nxt, y_raw, u_raw, rec,
                                            row, lawcases.H)
             statuses.append(int(status))
         out.append((rec, theta, nxt, u_raw, statuses))
