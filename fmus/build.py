@@ -23,8 +23,10 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
+import os
 import platform
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -36,7 +38,7 @@ from fmus import packaging, registry, sources, windows
 from fmus.archive import write_zip
 from fmus.description import model_description
 from fmus.variables import ModelTable, c_header, load_model, with_start_values
-from robocosim import compiler
+from robocosim import cachedir, compiler
 from robocosim.errors import BuildError
 
 __all__ = ["FMI_VERSIONS", "build_fmu", "find_compiler"]
@@ -53,6 +55,8 @@ GENERATORS = tuple(PACKAGE_DIR / name for name in (
     "license.py", "archive.py", "packaging.py", "windows.py"))
 CFLAGS = ("-Wall", "-Wextra", "-Werror", *sources.COMPILER_OPTIONS, "-shared", "-fPIC")
 COMPILE_TIMEOUT = 300.0
+#: ``0`` turns the cache of compiled binaries off (:func:`_compile`).
+BINARY_CACHE_VARIABLE = "ROBOCOSIM_BINARY_CACHE"
 #: The C compiler command ($CC, cc or gcc), as for robocosim's own library.
 find_compiler = compiler.find_compiler
 
@@ -126,14 +130,15 @@ def _includes(staged: sources.Staged, model_dir: Path) -> list[str]:
     return [] if staged.self_contained else ["-I", str(model_dir), "-I", str(COMMON_DIR)]
 
 
-def _compile(staged: sources.Staged, model_dir: Path, fmi_version: str,
-             library: Path) -> None:
-    """Compile the staged folder from inside it (relative names: the binary does not depend
-    on where the build ran); a model that is not self-contained also sees its own folder and
-    the glue's, as before sources/ were staged (``../Planar2R/model.c`` from fmus/common)."""
-    command = [*find_compiler(), *CFLAGS, "-I", ".", *_includes(staged, model_dir),
-               "-I", str(fmi_headers()), *staged.c_files, "-o", str(library), "-lm",
-               *_link_flags()]
+def _command(staged: sources.Staged, model_dir: Path, output: Path) -> list[str]:
+    return [*find_compiler(), *CFLAGS, "-I", ".", *_includes(staged, model_dir),
+            "-I", str(fmi_headers()), *staged.c_files, "-o", str(output), "-lm",
+            *_link_flags()]
+
+
+def _run_compiler(staged: sources.Staged, model_dir: Path, fmi_version: str,
+                  output: Path) -> None:
+    command = _command(staged, model_dir, output)
     try:
         result = subprocess.run(command, capture_output=True, text=True, cwd=staged.folder,
                                 timeout=COMPILE_TIMEOUT, check=False)
@@ -143,6 +148,48 @@ def _compile(staged: sources.Staged, model_dir: Path, fmi_version: str,
         raise BuildError(f"compiling {model_dir} for FMI {fmi_version} failed "
                          f"({Path(command[0]).name} exited with {result.returncode}):\n"
                          f"{(result.stderr or result.stdout).strip()}")
+
+
+def _tree_digest(h, folder: Path) -> None:
+    """Every regular file under ``folder``: its relative name, size and bytes, in order."""
+    for path in sorted(p for p in folder.rglob("*") if p.is_file()):
+        data = path.read_bytes()
+        h.update(f"{path.relative_to(folder).as_posix()} {len(data)}\n".encode())
+        h.update(data)
+
+
+def binary_key(staged: sources.Staged, library_name: str) -> str:
+    """The cache key of a self-contained staged folder's binary: the compiler (its command
+    and ``--version``), the flags, the file list, every staged file and the FMI headers,
+    byte for byte. Nothing else reaches the compiler: the sources include only each other
+    and the headers (a folder that includes a file outside itself is never cached)."""
+    h = hashlib.sha256(compiler.identity(tuple(find_compiler())))
+    h.update("\0".join([*CFLAGS, "-lm", *_link_flags(), *staged.c_files, library_name,
+                        "|"]).encode())
+    _tree_digest(h, staged.folder)
+    h.update(b"|fmi headers\n")
+    _tree_digest(h, fmi_headers())
+    return h.hexdigest()[:32]
+
+
+def _compile(staged: sources.Staged, model_dir: Path, fmi_version: str,
+             library: Path) -> None:
+    """Compile the staged folder from inside it (relative names: the binary does not depend
+    on where the build ran); a model that is not self-contained also sees its own folder and
+    the glue's, as before sources/ were staged (``../Planar2R/model.c`` from fmus/common).
+
+    A self-contained folder's binary is cached by :func:`binary_key` in
+    ``robocosim.cachedir.cache_root() / "fmu-binaries"``: the same sources with the same
+    compiler give the cached file (checked against its recorded SHA-256) instead of a
+    compile; ``$ROBOCOSIM_BINARY_CACHE=0`` always compiles."""
+    if not staged.self_contained or os.environ.get(BINARY_CACHE_VARIABLE, "").strip() == "0":
+        _run_compiler(staged, model_dir, fmi_version, library)
+        return
+    cached = cachedir.cached_file(
+        cachedir.cache_root() / "fmu-binaries", binary_key(staged, library.name), library.name,
+        lambda folder: _run_compiler(staged, model_dir, fmi_version, folder / library.name),
+        f"the compiled binary of {model_dir}")
+    shutil.copyfile(cached, library)
 
 
 _SOLVER_STEP = re.compile(r"^[ \t]*#[ \t]*define[ \t]+SOLVER_STEP[ \t]*\([ \t]*(\w+)[ \t]*\)"

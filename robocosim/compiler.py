@@ -6,6 +6,7 @@ Used for the plant and controller FMUs and for robocosim's own C library
 
 from __future__ import annotations
 
+import functools
 import os
 import shlex
 import shutil
@@ -41,6 +42,18 @@ def find_compiler() -> list[str]:
             return [path]
     raise BuildError("no C compiler found (looked for $CC, cc, gcc): install gcc, "
                      "e.g. `apt-get install gcc`")
+
+
+@functools.lru_cache(maxsize=None)
+def identity(command: tuple[str, ...]) -> bytes:
+    """The compiler ``command`` and what its ``--version`` prints: part of every cache key
+    of something it compiled (another compiler, or another version of it, compiles anew)."""
+    try:
+        result = subprocess.run([*command, "--version"], capture_output=True, timeout=60,
+                                check=False)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise BuildError(f"cannot run the C compiler {command[0]}: {exc}") from None
+    return " ".join(command).encode() + b"\n" + result.stdout
 
 
 def compile_shared(sources, output: Path, *, include_dirs=(), flags=CFLAGS,

@@ -8,12 +8,9 @@ multiply-add). The library is cached by content in
 editing a source or changing the compiler builds a new entry, anything else finds the old
 one.
 
-An entry is a folder holding the library and the SHA-256 of its bytes. It is built in a
-folder of its own under a temporary name (``.<digest>.<pid>.*``) and renamed into place
-whole, so a reader never sees half of one; when two processes build at once, one rename
-wins and the other process uses the winner's entry (both are complete). An entry whose
-library is missing, truncated or otherwise not the one recorded is removed and built
-again; what a killed build left behind is removed by the next build.
+An entry is a folder holding the library and the SHA-256 of its bytes
+(:func:`robocosim.cachedir.cached_file`: written whole under a temporary name, rebuilt when
+its bytes are not the recorded ones).
 
 ``ROBOCOSIM_NATIVE_SANITIZE=1`` builds (into its own entry) with AddressSanitizer and
 UndefinedBehaviorSanitizer; the process that loads that library must have the sanitizer
@@ -22,16 +19,11 @@ runtime preloaded (``LD_PRELOAD=$(cc -print-file-name=libasan.so)``).
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import os
-import shutil
-import subprocess
-import tempfile
 from pathlib import Path
 
 from robocosim import cachedir, compiler
-from robocosim.errors import BuildError
 
 SOURCE_DIR = Path(__file__).resolve().parent / "c"
 LIBRARY = "librobocosim.so"
@@ -58,19 +50,9 @@ def sources() -> list[Path]:
     return sorted([*SOURCE_DIR.glob("*.c"), *SOURCE_DIR.glob("*.h")])
 
 
-@functools.lru_cache(maxsize=None)
-def _compiler_identity(command: tuple[str, ...]) -> bytes:
-    try:
-        result = subprocess.run([*command, "--version"], capture_output=True, timeout=60,
-                                check=False)
-    except (OSError, subprocess.TimeoutExpired) as exc:
-        raise BuildError(f"cannot run the C compiler {command[0]}: {exc}") from None
-    return " ".join(command).encode() + b"\n" + result.stdout
-
-
 def digest(build_flags: tuple[str, ...]) -> str:
     """The cache key of the library for ``build_flags``: sources, compiler and flags."""
-    h = hashlib.sha256(_compiler_identity(tuple(compiler.find_compiler())))
+    h = hashlib.sha256(compiler.identity(tuple(compiler.find_compiler())))
     h.update("\0".join(build_flags).encode() + b"\n")
     for path in sources():
         data = path.read_bytes()
@@ -79,34 +61,10 @@ def digest(build_flags: tuple[str, ...]) -> str:
     return h.hexdigest()[:24]
 
 
-def _file_digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def _valid(entry: Path) -> bool:
-    """The entry holds a library whose bytes are the ones recorded when it was built."""
-    try:
-        recorded = (entry / RECORD).read_text().strip()
-        return recorded == _file_digest(entry / LIBRARY)
-    except OSError:
-        return False
-
-
-def _discard(entry: Path) -> None:
-    """Move a broken entry out of the way (atomically), then delete it."""
-    trash = entry.with_name(cachedir.temporary_prefix("broken") + os.urandom(4).hex())
-    try:
-        os.rename(entry, trash)
-    except FileNotFoundError:
-        return
-    shutil.rmtree(trash, ignore_errors=True)
-
-
 def _build_into(folder: Path, build_flags: tuple[str, ...]) -> None:
     c_files = [p for p in sources() if p.suffix == ".c"]
     compiler.compile_shared(c_files, folder / LIBRARY, include_dirs=(SOURCE_DIR,),
                             flags=build_flags, what="robocosim's C library")
-    (folder / RECORD).write_text(_file_digest(folder / LIBRARY) + "\n")
 
 
 def library_path(sanitize: bool | None = None) -> Path:
@@ -118,25 +76,6 @@ def library_path(sanitize: bool | None = None) -> Path:
         No C compiler, or compiling failed (the compiler's message included).
     """
     build_flags = flags(sanitize)
-    root = cachedir.cache_root() / "native"
-    entry = root / digest(build_flags)
-    for _ in range(3):
-        if _valid(entry):
-            return entry / LIBRARY
-        if entry.exists():
-            _discard(entry)
-        root.mkdir(parents=True, exist_ok=True)
-        cachedir.sweep_orphans(root)
-        staging = Path(tempfile.mkdtemp(prefix=cachedir.temporary_prefix(entry.name), dir=root))
-        try:
-            _build_into(staging, build_flags)
-            os.rename(staging, entry)
-        except OSError:
-            if not entry.exists():  # not lost to a concurrent build: a real failure
-                raise
-        finally:
-            shutil.rmtree(staging, ignore_errors=True)
-    if _valid(entry):
-        return entry / LIBRARY
-    raise BuildError(f"robocosim's C library in {entry} is broken again after rebuilding it "
-                     "(is another process writing there?)")
+    return cachedir.cached_file(cachedir.cache_root() / "native", digest(build_flags), LIBRARY,
+                                lambda folder: _build_into(folder, build_flags),
+                                "robocosim's C library")

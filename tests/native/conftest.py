@@ -93,17 +93,11 @@ def derived_arm(name: str) -> Arm:
     return _ARMS[name]
 
 
-@pytest.fixture(scope="session", autouse=True)
-def native_cache(tmp_path_factory) -> Path:
-    """A cache folder of the session's own for the C library (and anything else cached)."""
-    folder = tmp_path_factory.mktemp("native-cache")
-    previous = os.environ.get(CACHE_VARIABLE)
-    os.environ[CACHE_VARIABLE] = str(folder)
-    yield folder
-    if previous is None:
-        os.environ.pop(CACHE_VARIABLE, None)
-    else:
-        os.environ[CACHE_VARIABLE] = previous
+@pytest.fixture(scope="session")
+def native_cache() -> Path:
+    """The tests' cache (tests/conftest.py), which holds the C library; the tests of its
+    build (test_build.py) use folders of their own."""
+    return Path(os.environ[CACHE_VARIABLE])
 
 
 @pytest.fixture(params=sorted(ARMS), scope="session")

@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from controller.native import build
+from robocosim import cachedir
 from robocosim.cachedir import CACHE_VARIABLE
 from robocosim.errors import BuildError
 
@@ -139,4 +140,4 @@ def test_two_processes_building_at_once_both_load_a_good_library(tmp_path):
     paths = {Path(r[0].strip()) for r in results}
     assert len(paths) == 1
     path = paths.pop()
-    assert build._valid(path.parent) and _leftovers(path) == []
+    assert cachedir._valid(path.parent, build.LIBRARY) and _leftovers(path) == []

@@ -1,0 +1,110 @@
+"""The cache of compiled FMU binaries (fmus/build.py, ``_compile``): the same sources with
+the same compiler give the cached binary and the same FMU, byte for byte, without running
+the compiler; a one-byte change of a source, another compiler or a cached file whose bytes
+are not the recorded ones compile anew; a folder whose sources include a file outside it is
+never cached; ``$ROBOCOSIM_BINARY_CACHE=0`` always compiles."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from fmus import build
+from fmus.bundled import bundled_model_dir
+from fmus.generate import KERNEL_FILES
+from robocosim import compiler
+from robocosim.cachedir import CACHE_VARIABLE
+
+MODELS = Path(__file__).resolve().parents[1] / "cosim" / "models"
+
+
+@pytest.fixture
+def counted(monkeypatch, tmp_path):
+    """A cache of the test's own, and the compiler runs of FMU builds counted."""
+    monkeypatch.setenv(CACHE_VARIABLE, str(tmp_path / "cache"))
+    monkeypatch.delenv(build.BINARY_CACHE_VARIABLE, raising=False)
+    runs = []
+    real = subprocess.run
+
+    def run(command, *args, **kwargs):
+        if kwargs.get("cwd") is not None and "-o" in command:
+            runs.append(command)
+        return real(command, *args, **kwargs)
+
+    monkeypatch.setattr(build.subprocess, "run", run)
+    return runs
+
+
+def _model(tmp_path: Path, name: str = "model") -> Path:
+    folder = tmp_path / name
+    shutil.copytree(bundled_model_dir("Planar2R"), folder)
+    return folder
+
+
+def _entries(tmp_path: Path) -> list[Path]:
+    root = tmp_path / "cache" / "fmu-binaries"
+    return sorted(p for p in root.iterdir() if not p.name.startswith(".")) if root.exists() \
+        else []
+
+
+def test_the_same_sources_give_the_cached_binary_and_the_same_fmu(counted, tmp_path):
+    model = _model(tmp_path)
+    first = build.build_fmu(model, tmp_path / "a", "2.0").read_bytes()
+    assert len(counted) == 1 and len(_entries(tmp_path)) == 1
+    second = build.build_fmu(model, tmp_path / "b", "2.0").read_bytes()
+    assert len(counted) == 1                    # no compiler run
+    assert first == second
+    build.build_fmu(model, tmp_path / "c", "3.0")   # another version: other glue, compiled
+    assert len(counted) == 2 and len(_entries(tmp_path)) == 2
+
+
+def test_a_one_byte_change_compiles_anew(counted, tmp_path):
+    model = _model(tmp_path)
+    build.build_fmu(model, tmp_path / "a", "2.0")
+    source = model / "model.c"
+    source.write_bytes(source.read_bytes() + b"\n")
+    build.build_fmu(model, tmp_path / "b", "2.0")
+    assert len(counted) == 2 and len(_entries(tmp_path)) == 2
+
+
+def test_another_compiler_compiles_anew(counted, tmp_path, monkeypatch):
+    model = _model(tmp_path)
+    build.build_fmu(model, tmp_path / "a", "2.0")
+    monkeypatch.setenv("CC", shutil.which("gcc") or "gcc")  # another command, same compiler
+    compiler.identity.cache_clear()
+    build.build_fmu(model, tmp_path / "b", "2.0")
+    assert len(counted) == 2
+
+
+def test_a_cached_binary_whose_bytes_changed_is_rebuilt(counted, tmp_path):
+    model = _model(tmp_path)
+    good = build.build_fmu(model, tmp_path / "a", "2.0").read_bytes()
+    entry, = _entries(tmp_path)
+    binary = next(p for p in entry.iterdir() if p.suffix == ".so")
+    binary.write_bytes(b"\x7fELF not the binary that was built")
+    again = build.build_fmu(model, tmp_path / "b", "2.0").read_bytes()
+    assert len(counted) == 2 and again == good
+
+
+def test_sources_that_include_a_file_outside_their_folder_are_not_cached(counted, tmp_path):
+    """A test model that includes ``../Planar2R/model.c`` (tests/cosim/models)."""
+    folder = tmp_path / "ErrorAt1s"
+    shutil.copytree(MODELS / "ErrorAt1s", folder)
+    bundled = bundled_model_dir("Planar2R")
+    shutil.copytree(bundled, tmp_path / "Planar2R")
+    for part in ("variables.toml", "robot_data.c", "robot_data.h", *KERNEL_FILES):
+        shutil.copy(bundled / part, folder)
+    for _ in range(2):
+        build.build_fmu(folder, tmp_path / "out", "2.0")
+    assert len(counted) == 2 and _entries(tmp_path) == []
+
+
+def test_the_cache_can_be_turned_off(counted, tmp_path, monkeypatch):
+    monkeypatch.setenv(build.BINARY_CACHE_VARIABLE, "0")
+    model = _model(tmp_path)
+    for _ in range(2):
+        build.build_fmu(model, tmp_path / "a", "2.0")
+    assert len(counted) == 2 and _entries(tmp_path) == []
