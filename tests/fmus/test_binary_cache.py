@@ -39,8 +39,9 @@ def counted(monkeypatch, tmp_path):
 
 
 def _model(tmp_path: Path, name: str = "model") -> Path:
+    """A small self-contained test model (tests/fmus/models/Decay)."""
     folder = tmp_path / name
-    shutil.copytree(bundled_model_dir("Planar2R"), folder)
+    shutil.copytree(Path(__file__).resolve().parent / "models" / "Decay", folder)
     return folder
 
 
@@ -83,7 +84,7 @@ def test_a_cached_binary_whose_bytes_changed_is_rebuilt(counted, tmp_path):
     model = _model(tmp_path)
     good = build.build_fmu(model, tmp_path / "a", "2.0").read_bytes()
     entry, = _entries(tmp_path)
-    binary = next(p for p in entry.iterdir() if p.suffix == ".so")
+    binary = next(p for p in entry.iterdir() if p.suffix in (".so", ".dylib"))
     binary.write_bytes(b"\x7fELF not the binary that was built")
     again = build.build_fmu(model, tmp_path / "b", "2.0").read_bytes()
     assert len(counted) == 2 and again == good

@@ -145,9 +145,24 @@ def test_a_redundant_arm_with_the_posture_term_replays_to_the_bit(tmp_path, tmp_
 
 def test_the_baseline_on_a_redundant_arm_replays_with_its_null_space_damping(
         tmp_path, tmp_path_factory, monkeypatch):
-    sc = derived.scenario(tmp_path_factory, "panda", "transpose_jacobian", 10.0, run_for=0.5)
+    """The Panda scenario of the posture test with the baseline's law in place of its own
+    (the gains scenario init's design gives: K = kappa (J M^-1 J^T)^-1, K_null = kappa M at
+    the start)."""
+    import dataclasses
+
+    from controller import laws
+
+    base = derived.scenario(tmp_path_factory, "panda", "velocity_controller1", 0.5)
+    model, law = base.model, laws.get("transpose_jacobian")
+    a_d, a_k = model.true_parameters()
+    M, J, kappa = model.inertia(base.q0, a_d), model.jacobian(base.q0, a_k), 98.0
+    params = law.make_params(model, K=kappa * np.linalg.inv(J @ np.linalg.solve(M, J.T)),
+                             K_null=kappa * M, alpha=5.0, beta=0.5, Gamma_d=0.1,
+                             Gamma_k=0.1, null_space={"kind": "posture", "gain": 1.0,
+                                                      "posture": base.q0.tolist()})
+    theta0 = np.concatenate([np.zeros(model.n_ad), base.theta0])
+    sc = dataclasses.replace(base, law=law, params=params, theta0=theta0)
     n = sc.model.n
-    assert np.linalg.eigvalsh(sc.params.K_null)[0] > 0
     assert replay(sc, "3.0", tmp_path, monkeypatch) > 50
     rows = [r for r in table.gains(sc.law, sc.params) if r["name"].startswith("K_null[")]
     assert len(rows) == n * n and rows[1]["c_field"] == "gains.K_null[1]"
