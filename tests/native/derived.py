@@ -18,9 +18,8 @@ ROBOTS = {"ur5": ("ur_description/urdf/ur5_robot.urdf",
 _MADE: dict = {}
 
 
-def scenario(factory, robot: str, law: str, duration: float, run_for: float | None = None):
-    """The scenario ``scenario init`` writes for ``law`` on the derived ``robot`` (checked
-    by init over ``duration``), run for ``run_for`` s if given."""
+def scenario(factory, robot: str, law: str, duration: float):
+    """The scenario ``scenario init`` writes for ``law`` on the derived ``robot``."""
     from cosim import scenario as scenarios
     from cosim.cli import main
 
@@ -40,7 +39,4 @@ def scenario(factory, robot: str, law: str, duration: float, run_for: float | No
         assert main(["scenario", "init", str(folder), "--law", law, "--duration",
                      f"{duration:g}", "--out", str(toml)]) == 0
         _MADE[key] = toml
-    if run_for is None:
-        return scenarios.load(_MADE[key])
-    return scenarios.load(_MADE[key], {"duration": run_for,
-                                       "error_window": [0.5 * run_for, run_for]})
+    return scenarios.load(_MADE[key])
