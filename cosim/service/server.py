@@ -10,11 +10,17 @@ status 16 with the held last command or zeros (``serve.on_silence``); after
 ``serve.end_after_s`` the session ends as failed. It ends as ok with the request at the
 scenario's end time (t >= t_0 + duration - h/2, or its steps + 1 rows), and as diverged when
 the law refuses a step: that reply carries the status and a zero command.
+
+A step is one unit against SIGINT and SIGTERM: a signal that comes while a request is being
+stepped, answered and recorded is acted on once the row is kept, so every reply the client
+got has its row in the folder.
 """
 
 from __future__ import annotations
 
+import signal
 import socket
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -85,15 +91,43 @@ class Service:
         self.last_t: float | None = None
         self.t_end = scenario.start_time + scenario.duration - 0.5 * scenario.step
         self.max_rows = scenario.steps + 1
+        self._stepping = False
+        self._pending = None
+
+    def _deferring(self, handler):
+        """``handler`` run at once between steps, and after the step in one."""
+        def deferred(signum, frame):
+            if self._stepping:
+                self._pending = (handler, signum, frame)
+            else:
+                handler(signum, frame)
+        return deferred
+
+    def _deliver(self) -> None:
+        """Run the handler of a signal that came during the last step."""
+        if self._pending is not None:
+            handler, signum, frame = self._pending
+            self._pending = None
+            handler(signum, frame)
 
     def run(self) -> RunResult:
         """Serve the session to its end; write its metrics; return the result."""
         wall0 = time.perf_counter()
+        previous = {}
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                handler = signal.getsignal(signum)
+                if callable(handler):
+                    previous[signum] = signal.signal(signum, self._deferring(handler))
         try:
             with Fifo(self.opts.fifo_priority, self.sc.source, "serve"):
                 end = self._serve()
+                self._deliver()
         except KeyboardInterrupt as exc:
             end = ("failed", str(exc) or "interrupted by the user", self.last_t, None)
+        finally:
+            for signum, handler in previous.items():
+                signal.signal(signum, handler)
         metrics = self.session.finish(self.ctrl, *end, wall_s=time.perf_counter() - wall0)
         return RunResult(self.session.folder, metrics)
 
@@ -137,20 +171,25 @@ class Service:
                 self.client, origin, since = sender, arrival, 0.0
             else:
                 s.longest_silence_s = max(s.longest_silence_s, arrival - heard)
-            status = self.ctrl.step_into(t, y, s.block, s.row)
-            command = self.ctrl.command if status == 0 else self.zero
-            self._send(self.reply.fill(seq, command, status), sender)
-            sent = now()
-            s.timing(seq, since, sent - arrival)
-            self.last_seq, self.last_t, heard, warned = seq, t, arrival, False
-            self.held[:] = command
-            if status:
-                return ("diverged", cyc.STATUS_NAMES.get(status, str(status)), t, t)
-            if t >= self.t_end or s.rows + s.row >= self.max_rows:
-                return ("ok", None, None, None)
-            if s.full() or sent > flush_at:
-                s.flush()
-                flush_at = now() + s.flush_s
+            self._stepping = True
+            try:
+                status = self.ctrl.step_into(t, y, s.block, s.row)
+                command = self.ctrl.command if status == 0 else self.zero
+                self._send(self.reply.fill(seq, command, status), sender)
+                sent = now()
+                s.timing(seq, since, sent - arrival)
+                self.last_seq, self.last_t, heard, warned = seq, t, arrival, False
+                self.held[:] = command
+                if status:
+                    return ("diverged", cyc.STATUS_NAMES.get(status, str(status)), t, t)
+                if t >= self.t_end or s.rows + s.row >= self.max_rows:
+                    return ("ok", None, None, None)
+                if s.full() or sent > flush_at:
+                    s.flush()
+                    flush_at = now() + s.flush_s
+            finally:
+                self._stepping = False
+            self._deliver()
 
     def _silence(self, silent_s: float, since: float) -> None:
         """The reply of a timeout: the held or zero command, status 16, once per silence."""

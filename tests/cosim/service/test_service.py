@@ -296,3 +296,59 @@ def test_addresses_at_the_bounds_are_accepted(udp, want):
     from cosim.service import address
 
     assert address.parse(udp) == want
+
+
+def test_a_sigterm_during_a_step_ends_the_session_after_that_steps_row_is_kept(
+        measured, tmp_path, monkeypatch):
+    """The signal comes inside the third step, before its reply is sent: the client still
+    gets that reply and the folder its row; the session then ends as terminated."""
+    import os
+    import signal
+    import threading
+
+    from cosim.cli.serve import _terminated
+    from cosim.service import server
+
+    t, y = measured
+    step_into, calls = Controller.step_into, []
+
+    def signalled(self, *args):
+        status = step_into(self, *args)
+        calls.append(status)
+        if len(calls) == 3:
+            os.kill(os.getpid(), signal.SIGTERM)   # its handler runs at the next bytecode
+        return status
+    monkeypatch.setattr(Controller, "step_into", signalled)
+    replies, address = [], threading.Event()
+    box = {}
+
+    def on_ready(service):
+        box["port"] = int(service.address.rsplit(":", 1)[1])
+        address.set()
+
+    def ask():
+        from tests.cosim.service.conftest import Client
+        assert address.wait(60)
+        c = Client(("127.0.0.1", box["port"]))
+        try:
+            for k in range(5):
+                got = c.ask(k, t[k], y[k], timeout=1.0)
+                if got is None:
+                    break
+                replies.append(got[0])
+        finally:
+            c.close()
+    asker = threading.Thread(target=ask, daemon=True)
+    asker.start()
+    previous = signal.signal(signal.SIGTERM, _terminated)
+    try:
+        result = server.serve(api.load_scenario("controller1", PATIENT), "127.0.0.1:0",
+                              tmp_path / "s", on_ready=on_ready)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    asker.join(30)
+    assert signal.getsignal(signal.SIGTERM) is previous
+    m = result.metrics
+    assert (m["status"], m["message"]) == ("failed", "terminated (SIGTERM)")
+    assert replies == [0, 1, 2] and m["rows"] == 3 and m["stopped_at_s"] == t[2]
+    assert result.timeseries()["seq"].tolist() == [0.0, 1.0, 2.0]
