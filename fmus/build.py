@@ -158,17 +158,56 @@ def _tree_digest(h, folder: Path) -> None:
         h.update(data)
 
 
-def binary_key(staged: sources.Staged, library_name: str) -> str:
-    """The cache key of a self-contained staged folder's binary: the compiler (its command
-    and ``--version``), the flags, the file list, every staged file and the FMI headers,
-    byte for byte. Nothing else reaches the compiler: the sources include only each other
-    and the headers (a folder that includes a file outside itself is never cached)."""
+def _dependencies(staged: sources.Staged, model_dir: Path) -> list[Path] | None:
+    """The files outside the staged folder that its sources include, as the compiler
+    resolves them (``-MM``: the user headers and included sources, not the system's), or
+    None when the compiler cannot say."""
+    command = [*find_compiler(), *CFLAGS, "-MM", "-I", ".", *_includes(staged, model_dir),
+               "-I", str(fmi_headers()), *staged.c_files]
+    try:
+        result = subprocess.run(command, capture_output=True, text=True, cwd=staged.folder,
+                                timeout=COMPILE_TIMEOUT, check=False)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    if result.returncode != 0:
+        return None
+    # make rules: "x.o: a.c b.h \<newline> c.h"; a space in a name is "\ "
+    words = re.split(r"(?<!\\)\s+", result.stdout.replace("\\\n", " "))
+    inside = (staged.folder.resolve(), fmi_headers().resolve())
+    found = []
+    for word in words:
+        if not word or word.endswith(":"):
+            continue
+        path = (staged.folder / word.replace("\\ ", " ")).resolve()
+        if not any(path.is_relative_to(root) for root in inside) and path not in found:
+            found.append(path)
+    return sorted(found)
+
+
+def binary_key(staged: sources.Staged, library_name: str, model_dir: Path | None = None
+               ) -> str | None:
+    """The cache key of a staged folder's binary: the compiler (its command and
+    ``--version``), the flags, the file list, every staged file and the FMI headers, byte
+    for byte. A folder that is not self-contained adds every file outside it that its
+    sources include, as the compiler lists them (``-MM``), by its name relative to
+    ``model_dir`` and its bytes; None (no caching) if the compiler cannot list them."""
     h = hashlib.sha256(compiler.identity(tuple(find_compiler())))
     h.update("\0".join([*CFLAGS, "-lm", *_link_flags(), *staged.c_files, library_name,
                         "|"]).encode())
     _tree_digest(h, staged.folder)
     h.update(b"|fmi headers\n")
     _tree_digest(h, fmi_headers())
+    if not staged.self_contained:
+        if model_dir is None:
+            return None
+        outside = _dependencies(staged, model_dir)
+        if outside is None:
+            return None
+        h.update(b"|outside\n")
+        for path in outside:
+            data = path.read_bytes()
+            h.update(f"{os.path.relpath(path, model_dir.resolve())} {len(data)}\n".encode())
+            h.update(data)
     return h.hexdigest()[:32]
 
 
@@ -178,15 +217,19 @@ def _compile(staged: sources.Staged, model_dir: Path, fmi_version: str,
     on where the build ran); a model that is not self-contained also sees its own folder and
     the glue's, as before sources/ were staged (``../Planar2R/model.c`` from fmus/common).
 
-    A self-contained folder's binary is cached by :func:`binary_key` in
-    ``robocosim.cachedir.cache_root() / "fmu-binaries"``: the same sources with the same
-    compiler give the cached file (checked against its recorded SHA-256) instead of a
-    compile; ``$ROBOCOSIM_BINARY_CACHE=0`` always compiles."""
-    if not staged.self_contained or os.environ.get(BINARY_CACHE_VARIABLE, "").strip() == "0":
+    The binary is cached by :func:`binary_key` in ``robocosim.cachedir.cache_root() /
+    "fmu-binaries"``: the same sources (and, for a folder that is not self-contained, the
+    same files it includes from outside) with the same compiler give the cached file
+    (checked against its recorded SHA-256) instead of a compile;
+    ``$ROBOCOSIM_BINARY_CACHE=0`` always compiles."""
+    key = None
+    if os.environ.get(BINARY_CACHE_VARIABLE, "").strip() != "0":
+        key = binary_key(staged, library.name, model_dir)
+    if key is None:
         _run_compiler(staged, model_dir, fmi_version, library)
         return
     cached = cachedir.cached_file(
-        cachedir.cache_root() / "fmu-binaries", binary_key(staged, library.name), library.name,
+        cachedir.cache_root() / "fmu-binaries", key, library.name,
         lambda folder: _run_compiler(staged, model_dir, fmi_version, folder / library.name),
         f"the compiled binary of {model_dir}")
     shutil.copyfile(cached, library)

@@ -2,12 +2,14 @@
 the same compiler give the cached binary and the same FMU, byte for byte, without running
 the compiler; a one-byte change of a source, another compiler or a cached file whose bytes
 are not the recorded ones compile anew; a folder whose sources include a file outside it is
-never cached; ``$ROBOCOSIM_BINARY_CACHE=0`` always compiles."""
+cached by the bytes of what the compiler says it includes (and not at all if it cannot
+say); ``$ROBOCOSIM_BINARY_CACHE=0`` always compiles."""
 
 from __future__ import annotations
 
 import shutil
 import subprocess
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -90,14 +92,40 @@ def test_a_cached_binary_whose_bytes_changed_is_rebuilt(counted, tmp_path):
     assert len(counted) == 2 and again == good
 
 
-def test_sources_that_include_a_file_outside_their_folder_are_not_cached(counted, tmp_path):
-    """A test model that includes ``../Planar2R/model.c`` (tests/cosim/models)."""
-    folder = tmp_path / "ErrorAt1s"
+def _outside_model(root: Path) -> tuple[Path, Path]:
+    """(a test model that includes ``../Planar2R/model.c``, that Planar2R folder), under
+    ``root`` (tests/cosim/models/ErrorAt1s)."""
+    folder = root / "ErrorAt1s"
     shutil.copytree(MODELS / "ErrorAt1s", folder)
     bundled = bundled_model_dir("Planar2R")
-    shutil.copytree(bundled, tmp_path / "Planar2R")
+    shutil.copytree(bundled, root / "Planar2R")
     for part in ("variables.toml", "robot_data.c", "robot_data.h", *KERNEL_FILES):
         shutil.copy(bundled / part, folder)
+    return folder, root / "Planar2R"
+
+
+def test_sources_that_include_a_file_outside_their_folder_are_cached_by_what_they_include(
+        counted, tmp_path):
+    folder, outside = _outside_model(tmp_path / "one")
+    first = build.build_fmu(folder, tmp_path / "a", "2.0")
+    build.build_fmu(folder, tmp_path / "b", "2.0")
+    assert len(counted) == 1 and len(_entries(tmp_path)) == 1
+    elsewhere, _ = _outside_model(tmp_path / "two")     # the same files at another path
+    again = build.build_fmu(elsewhere, tmp_path / "c", "2.0")
+    assert len(counted) == 1
+    with zipfile.ZipFile(first) as a, zipfile.ZipFile(again) as b:
+        binary = next(n for n in a.namelist() if n.startswith("binaries/"))
+        assert a.read(binary) == b.read(binary)
+    source = outside / "model.c"          # only the file outside the folder changes
+    source.write_bytes(source.read_bytes() + b"\n")
+    build.build_fmu(folder, tmp_path / "d", "2.0")
+    assert len(counted) == 2 and len(_entries(tmp_path)) == 2
+
+
+def test_a_compiler_that_cannot_list_the_includes_compiles_every_time(counted, tmp_path,
+                                                                     monkeypatch):
+    folder, _ = _outside_model(tmp_path)
+    monkeypatch.setattr(build, "_dependencies", lambda staged, model_dir: None)
     for _ in range(2):
         build.build_fmu(folder, tmp_path / "out", "2.0")
     assert len(counted) == 2 and _entries(tmp_path) == []
