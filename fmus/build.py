@@ -32,7 +32,7 @@ import sys
 import tempfile
 import uuid
 from pathlib import Path
-from typing import Mapping
+from typing import Callable, Mapping
 
 from fmus import packaging, registry, sources, windows
 from fmus.archive import write_zip
@@ -158,14 +158,15 @@ def _tree_digest(h, folder: Path) -> None:
         h.update(data)
 
 
-def _dependencies(staged: sources.Staged, model_dir: Path) -> list[Path] | None:
+def _dependencies(staged: sources.Staged, model_dir: Path, command: list[str],
+                  flags: tuple[str, ...]) -> list[Path] | None:
     """The files outside the staged folder that its sources include, as the compiler
-    resolves them (``-MM``: the user headers and included sources, not the system's), or
-    None when the compiler cannot say."""
-    command = [*find_compiler(), *CFLAGS, "-MM", "-I", ".", *_includes(staged, model_dir),
-               "-I", str(fmi_headers()), *staged.c_files]
+    ``command`` resolves them (``-MM``: the user headers and included sources, not the
+    system's), or None when the compiler cannot say."""
+    argv = [*command, *flags, "-MM", "-I", ".", *_includes(staged, model_dir),
+            "-I", str(fmi_headers()), *staged.c_files]
     try:
-        result = subprocess.run(command, capture_output=True, text=True, cwd=staged.folder,
+        result = subprocess.run(argv, capture_output=True, text=True, cwd=staged.folder,
                                 timeout=COMPILE_TIMEOUT, check=False)
     except (OSError, subprocess.TimeoutExpired):
         return None
@@ -184,23 +185,20 @@ def _dependencies(staged: sources.Staged, model_dir: Path) -> list[Path] | None:
     return sorted(found)
 
 
-def binary_key(staged: sources.Staged, library_name: str, model_dir: Path | None = None
-               ) -> str | None:
-    """The cache key of a staged folder's binary: the compiler (its command and
-    ``--version``), the flags, the file list, every staged file and the FMI headers, byte
-    for byte. A folder that is not self-contained adds every file outside it that its
+def binary_key(staged: sources.Staged, library_name: str, model_dir: Path,
+               command: list[str], flags: tuple[str, ...]) -> str | None:
+    """The cache key of a staged folder's binary: the compiler ``command`` (and what its
+    ``--version`` prints), the flags, the file list, every staged file and the FMI headers,
+    byte for byte. A folder that is not self-contained adds every file outside it that its
     sources include, as the compiler lists them (``-MM``), by its name relative to
     ``model_dir`` and its bytes; None (no caching) if the compiler cannot list them."""
-    h = hashlib.sha256(compiler.identity(tuple(find_compiler())))
-    h.update("\0".join([*CFLAGS, "-lm", *_link_flags(), *staged.c_files, library_name,
-                        "|"]).encode())
+    h = hashlib.sha256(compiler.identity(tuple(command)))
+    h.update("\0".join([*flags, *staged.c_files, library_name, "|"]).encode())
     _tree_digest(h, staged.folder)
     h.update(b"|fmi headers\n")
     _tree_digest(h, fmi_headers())
     if not staged.self_contained:
-        if model_dir is None:
-            return None
-        outside = _dependencies(staged, model_dir)
+        outside = _dependencies(staged, model_dir, command, flags)
         if outside is None:
             return None
         h.update(b"|outside\n")
@@ -211,28 +209,40 @@ def binary_key(staged: sources.Staged, library_name: str, model_dir: Path | None
     return h.hexdigest()[:32]
 
 
+def _cached(staged: sources.Staged, model_dir: Path, library: Path, command: list[str],
+            flags: tuple[str, ...], compile_into: Callable[[Path], None]) -> None:
+    """``library`` from the cache of compiled binaries (``robocosim.cachedir.cache_root() /
+    "fmu-binaries"``, keyed by :func:`binary_key` and checked against its recorded SHA-256
+    when read), or compiled there by ``compile_into(path)`` first;
+    ``$ROBOCOSIM_BINARY_CACHE=0`` always compiles."""
+    key = None
+    if os.environ.get(BINARY_CACHE_VARIABLE, "").strip() != "0":
+        key = binary_key(staged, library.name, model_dir, command, flags)
+    if key is None:
+        compile_into(library)
+        return
+    cached = cachedir.cached_file(
+        cachedir.cache_root() / "fmu-binaries", key, library.name,
+        lambda folder: compile_into(folder / library.name),
+        f"the compiled binary {library.name} of {model_dir}")
+    shutil.copyfile(cached, library)
+
+
 def _compile(staged: sources.Staged, model_dir: Path, fmi_version: str,
              library: Path) -> None:
     """Compile the staged folder from inside it (relative names: the binary does not depend
     on where the build ran); a model that is not self-contained also sees its own folder and
     the glue's, as before sources/ were staged (``../Planar2R/model.c`` from fmus/common).
+    Through the cache of compiled binaries (:func:`_cached`)."""
+    _cached(staged, model_dir, library, find_compiler(), (*CFLAGS, "-lm", *_link_flags()),
+            lambda path: _run_compiler(staged, model_dir, fmi_version, path))
 
-    The binary is cached by :func:`binary_key` in ``robocosim.cachedir.cache_root() /
-    "fmu-binaries"``: the same sources (and, for a folder that is not self-contained, the
-    same files it includes from outside) with the same compiler give the cached file
-    (checked against its recorded SHA-256) instead of a compile;
-    ``$ROBOCOSIM_BINARY_CACHE=0`` always compiles."""
-    key = None
-    if os.environ.get(BINARY_CACHE_VARIABLE, "").strip() != "0":
-        key = binary_key(staged, library.name, model_dir)
-    if key is None:
-        _run_compiler(staged, model_dir, fmi_version, library)
-        return
-    cached = cachedir.cached_file(
-        cachedir.cache_root() / "fmu-binaries", key, library.name,
-        lambda folder: _run_compiler(staged, model_dir, fmi_version, folder / library.name),
-        f"the compiled binary of {model_dir}")
-    shutil.copyfile(cached, library)
+
+def _compile_dll(cross: str, staged: sources.Staged, model_dir: Path, dll: Path) -> None:
+    """The Windows DLL (:func:`fmus.windows.compile_dll`), through the same cache."""
+    _cached(staged, model_dir, dll, [cross], windows.FLAGS,
+            lambda path: windows.compile_dll(cross, staged, _includes(staged, model_dir),
+                                             fmi_headers(), path))
 
 
 _SOLVER_STEP = re.compile(r"^[ \t]*#[ \t]*define[ \t]+SOLVER_STEP[ \t]*\([ \t]*(\w+)[ \t]*\)"
@@ -304,8 +314,7 @@ def build_fmu(model_dir: Path | str, out_dir: Path | str, fmi_version: str, *,
         cross = windows.compiler() if windows_binary else None
         if cross:
             dll = Path(tmp) / f"{model.identifier}.dll"
-            windows.compile_dll(cross, staged, _includes(staged, model_dir), fmi_headers(),
-                                dll)
+            _compile_dll(cross, staged, model_dir, dll)
             binaries[f"binaries/{windows.folder(fmi_version)}/{dll.name}"] = dll
         notes = packaging.notes(model, fmi_version, staged, step, list(binaries),
                                 windows_missing=windows_binary and not cross)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from fmus import build
+from fmus import build, windows
 from fmus.bundled import bundled_model_dir
 from fmus.generate import KERNEL_FILES
 from robocosim import compiler
@@ -125,10 +125,21 @@ def test_sources_that_include_a_file_outside_their_folder_are_cached_by_what_the
 def test_a_compiler_that_cannot_list_the_includes_compiles_every_time(counted, tmp_path,
                                                                      monkeypatch):
     folder, _ = _outside_model(tmp_path)
-    monkeypatch.setattr(build, "_dependencies", lambda staged, model_dir: None)
+    monkeypatch.setattr(build, "_dependencies", lambda *args: None)
     for _ in range(2):
         build.build_fmu(folder, tmp_path / "out", "2.0")
     assert len(counted) == 2 and _entries(tmp_path) == []
+
+
+@pytest.mark.skipif(windows.compiler() is None, reason=f"no MinGW-w64 ({windows.INSTALL_HINT})")
+def test_the_windows_dll_is_cached_beside_the_native_binary(counted, tmp_path):
+    model = _model(tmp_path)
+    first = build.build_fmu(model, tmp_path / "a", "2.0", windows_binary=True)
+    crossed = [c for c in counted if Path(c[0]).name == windows.COMPILER]
+    assert len(counted) == 2 and len(crossed) == 1 and len(_entries(tmp_path)) == 2
+    again = build.build_fmu(model, tmp_path / "b", "2.0", windows_binary=True)
+    assert len(counted) == 2
+    assert first.read_bytes() == again.read_bytes()
 
 
 def test_the_cache_can_be_turned_off(counted, tmp_path, monkeypatch):
