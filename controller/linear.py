@@ -32,6 +32,7 @@ measures what that neglects.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import control
@@ -93,9 +94,14 @@ class TaskLoop:
 
     def sampled(self, h: float) -> control.StateSpace:
         """The loop the master runs: ZOH plant at period ``h`` (s), feedback at once."""
-        _positive("h", h)
-        Pd = control.c2d(self.plant, h, method="zoh")
-        return control.ss(Pd.A - Pd.B @ self.F, Pd.B @ self.G, *self._output(), h)
+        Ad, Bd = _zoh(self.plant, h)
+        return control.ss(Ad - Bd @ self.F, Bd @ self.G, *self._output(), h)
+
+    def sampled_matrix(self, h: float) -> np.ndarray:
+        """The state matrix of :meth:`sampled` (its poles are its eigenvalues), without the
+        rest of the system."""
+        Ad, Bd = _zoh(self.plant, h)
+        return Ad - Bd @ self.F
 
     def discretised(self, h: float) -> control.StateSpace:
         """The continuous closed loop itself sampled (ZOH on r): poles exp(s h)."""
@@ -109,6 +115,25 @@ class TaskLoop:
         return z
 
 
+def _zoh(plant: control.StateSpace, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """(Phi, Gamma) of ``control.c2d(plant, h, "zoh")``, computed once per plant and period
+    (the laws' task-space plants are few: a double integrator or the servo's, per size)."""
+    _positive("h", h)
+    A, B = np.asarray(plant.A, float), np.asarray(plant.B, float)
+    return _zoh_of(A.tobytes(), A.shape, B.tobytes(), B.shape, float(h))
+
+
+@functools.lru_cache(maxsize=64)
+def _zoh_of(A: bytes, a_shape, B: bytes, b_shape, h: float):
+    A = np.frombuffer(A).reshape(a_shape)
+    B = np.frombuffer(B).reshape(b_shape)
+    n, m = B.shape
+    Pd = control.c2d(control.ss(A, B, np.eye(n), np.zeros((n, m))), h, method="zoh")
+    Ad, Bd = np.array(Pd.A, float), np.array(Pd.B, float)
+    Ad.flags.writeable = Bd.flags.writeable = False
+    return Ad, Bd
+
+
 def _positive(name: str, value: float) -> float:
     if not (np.isfinite(value) and value > 0):
         raise ValueError(f"{name}: expected a positive number, got {value!r}")
@@ -119,10 +144,16 @@ def torque_loop(alpha_P, Lam, law: str = "torque") -> TaskLoop:
     """Computed-torque model: x'' = u, u = xdd_d - (alpha P + Lam) dx' - Lam alpha P dx."""
     alpha_P, Lam = np.atleast_2d(alpha_P), np.atleast_2d(Lam)
     n = alpha_P.shape[0]
-    I, Z = np.eye(n), np.zeros((n, n))
-    plant = control.ss(np.block([[Z, I], [Z, Z]]), np.vstack([Z, I]), np.hstack([I, Z]), Z)
     Kp, Kv = Lam @ alpha_P, alpha_P + Lam
-    return TaskLoop(law, n, plant, np.hstack([Kp, Kv]), np.hstack([Kp, Kv, I]))
+    return TaskLoop(law, n, _double_integrator(n), np.hstack([Kp, Kv]),
+                    np.hstack([Kp, Kv, np.eye(n)]))
+
+
+@functools.lru_cache(maxsize=16)
+def _double_integrator(n: int) -> control.StateSpace:
+    """x'' = u in n task coordinates, state [x, x'], output x (shared: never modified)."""
+    I, Z = np.eye(n), np.zeros((n, n))
+    return control.ss(np.block([[Z, I], [Z, Z]]), np.vstack([Z, I]), np.hstack([I, Z]), Z)
 
 
 def velocity_loop(alpha_P, servo: Servo, law: str = "velocity") -> TaskLoop:

@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.metadata
 import json
@@ -82,6 +83,13 @@ def read_json(path: Path) -> dict[str, Any]:
 
 
 def package_versions() -> dict[str, str | None]:
+    """The installed versions of :data:`PACKAGES` (None: not installed), looked up once per
+    process (each lookup walks the import path)."""
+    return dict(_package_versions())
+
+
+@functools.lru_cache(maxsize=1)
+def _package_versions() -> dict[str, str | None]:
     out = {}
     for name in PACKAGES:
         try:

@@ -8,12 +8,18 @@ expanded or fetched) into a target that only counts: elements (at most
 ``<ModelVariables>`` (at most :data:`MAX_VARIABLES`). The parse stops at the first bound
 crossed, and its memory does not grow with the document. Only then does fmpy read the same
 bytes, handed to it in memory, never the file again.
+
+The counts are taken in expat's own element handlers (no tree, no name mangling on the way),
+and the SHA-256 of the last documents that passed is remembered in the process, so a
+description read again (a sweep's members, the attempts of scenario init) is not parsed again.
 """
 
 from __future__ import annotations
 
+import hashlib
 import io
 import zipfile
+from collections import OrderedDict
 from xml.etree.ElementTree import ParseError
 
 from defusedxml import DefusedXmlException, DTDForbidden
@@ -27,6 +33,9 @@ MAX_VARIABLES = 100_000
 MAX_ELEMENTS = 1_000_000
 MAX_DEPTH = 32
 _FEED = 1 << 16
+#: How many digests of documents that passed are remembered.
+_PASSED_KEPT = 256
+_passed: OrderedDict[bytes, None] = OrderedDict()
 
 
 class _Bound(Exception):
@@ -65,8 +74,23 @@ class _Counter:
 
 def check(xml: bytes, fmu: str) -> None:
     """Parse ``xml`` safely within the bounds, or raise :class:`FmuOpenError` saying why."""
-    parser = DefusedXMLParser(target=_Counter(), forbid_dtd=True, forbid_entities=True,
+    digest = hashlib.sha256(xml).digest()
+    if digest in _passed:
+        _passed.move_to_end(digest)
+        return
+    _parse(xml, fmu)
+    _passed[digest] = None
+    if len(_passed) > _PASSED_KEPT:
+        _passed.popitem(last=False)
+
+
+def _parse(xml: bytes, fmu: str) -> None:
+    counter = _Counter()
+    parser = DefusedXMLParser(target=counter, forbid_dtd=True, forbid_entities=True,
                               forbid_external=True)
+    expat = parser.parser           # defusedxml's handlers stay; the counts need no tree
+    expat.StartElementHandler, expat.EndElementHandler = counter.start, counter.end
+    expat.CharacterDataHandler = None
     try:
         for start in range(0, len(xml), _FEED):
             parser.feed(xml[start:start + _FEED])

@@ -250,7 +250,7 @@ def _largest_pole(spec, model, a_d, a_k, gains: dict, qs) -> float:
     worst = 0.0
     for q in qs:
         loop = linear.frozen_loop(spec.name, params, model, a_d, a_k, q, servo)
-        worst = max(worst, float(np.abs(np.linalg.eigvals(loop.sampled(STEP).A)).max()))
+        worst = max(worst, float(np.abs(np.linalg.eigvals(loop.sampled_matrix(STEP))).max()))
     return worst
 
 
@@ -323,14 +323,24 @@ def choose(spec, model, a_d, a_k, q0, states, options, level: int = 0,
         Ms = [model.inertia(q, a_d) for q, _, _ in excited]
         gains = _gains(spec, model, a_d, a_k, q_s, excited, Ms, kappa, alpha,
                        ADAPT_D * kappa * shrink_d, ADAPT_K * rate * shrink_k, null_scale)
-        radius = _largest_pole(spec, model, a_d, a_k, gains, qs)
-        held = (_held_radius(spec, model, excited, Ms, gains, estimates) if held_checked
-                else 0.0)
-        adaptive = (_adaptive_radius(spec, model, excited, Ms, gains, a_k)
+        # the checks in the order their failures are acted on: one that fails decides
+        # this try, and the ones after it are not needed
+        def adaptive_radius():
+            return (_adaptive_radius(spec, model, excited, Ms, gains, a_k)
                     if spec.adapts_dynamics else 0.0)
-        kinematic = _kinematic_radius(spec, model, excited, gains, a_k)
-        if (radius <= bound and held <= bound and adaptive <= 1.0 + 1e-9
-                and kinematic <= 1.0 + 1e-9):
+
+        def kinematic_radius():
+            return _kinematic_radius(spec, model, excited, gains, a_k)
+        radius = _largest_pole(spec, model, a_d, a_k, gains, qs)
+        held = adaptive = kinematic = None
+        if radius <= bound:
+            held = (_held_radius(spec, model, excited, Ms, gains, estimates) if held_checked
+                    else 0.0)
+        if held is not None and held <= bound:
+            adaptive = adaptive_radius()
+        if adaptive is not None and adaptive <= 1.0 + 1e-9:
+            kinematic = kinematic_radius()
+        if kinematic is not None and kinematic <= 1.0 + 1e-9:
             inner = f"kappa {kappa:.3g} /s, " if torque else ""
             if held_checked:
                 inner += (f"K_null = {null_scale:.3g} kappa M(q_s) (s's held loop within "
@@ -361,6 +371,9 @@ def choose(spec, model, a_d, a_k, q0, states, options, level: int = 0,
             shrink_d *= SHRINK
         else:
             shrink_k *= SHRINK
+    # the last try failed on an adaptive loop: both are named
+    adaptive = adaptive_radius() if adaptive is None else adaptive
+    kinematic = kinematic_radius() if kinematic is None else kinematic
     _refuse(spec, model, asked, f"its sampled adaptive loops stay unstable after "
             f"{MAX_TRIES} smaller gains (largest pole {max(adaptive, kinematic):.4f})")
 

@@ -151,3 +151,24 @@ def test_held_torque_jerk_matches_an_integration_of_the_plant():
     got = linear.held_torque_jerk(PLANAR, A_D, A_K, q, qd, tau)
     assert np.linalg.norm(got) > 1.0
     assert got == pytest.approx(expected, rel=1e-4, abs=1e-6)
+
+
+def test_the_sampled_loop_is_c2d_of_the_plant_closed_with_its_feedback_every_time():
+    """TaskLoop.sampled reuses the plant's ZOH discretisation: the same matrices, to the
+    bit, as python-control's c2d of the loop's own plant, and two laws' loops of one size
+    share nothing that one of them could change."""
+    import control
+
+    a = linear.torque_loop(np.diag([3.0, 5.0]), np.diag([40.0, 60.0]))
+    b = linear.torque_loop(np.diag([1.0, 2.0]), np.diag([10.0, 70.0]))
+    for loop in (a, b, a):
+        Pd = control.c2d(loop.plant, 0.005, method="zoh")
+        want = Pd.A - Pd.B @ loop.F
+        assert np.array_equal(loop.sampled(0.005).A, want)
+        assert np.array_equal(loop.sampled_matrix(0.005), want)
+        assert np.array_equal(loop.sampled(0.005).B, Pd.B @ loop.G)
+    with pytest.raises(ValueError):
+        a.sampled_matrix(-1.0)
+    with pytest.raises(ValueError):
+        a.sampled_matrix(0.005)[0, 0] = 1.0          # a new array: writable ...
+        linear._zoh(a.plant, 0.005)[0][0, 0] = 1.0   # ... the shared one is not

@@ -8,6 +8,7 @@ so a gibibyte is declared in a few kilobytes."""
 
 from __future__ import annotations
 
+import os
 import re
 import zipfile
 
@@ -140,3 +141,18 @@ def test_elements_nested_max_depth_deep_pass_and_one_deeper_is_refused(past):
     xml = b"<a>" * depth + b"</a>" * depth
     checked_or_refused(xml, past, f"nests elements more than {xmlsafe.MAX_DEPTH} deep; the "
                                   f"limit is {xmlsafe.MAX_DEPTH}")
+
+
+def test_a_description_that_passed_is_not_parsed_again_and_a_refused_one_always_is(
+        monkeypatch):
+    parsed = []
+    real = xmlsafe._parse
+    monkeypatch.setattr(xmlsafe, "_parse", lambda xml, fmu: (parsed.append(xml), real(xml, fmu)))
+    good = b"<fmiModelDescription><ModelVariables/></fmiModelDescription>" + os.urandom(4).hex(
+        ).encode().join([b"<!--", b"-->"])
+    deep = b"<a>" * (xmlsafe.MAX_DEPTH + 1) + b"</a>" * (xmlsafe.MAX_DEPTH + 1)
+    for _ in range(3):
+        assert xmlsafe.check(good, "good.fmu") is None
+        with pytest.raises(FmuOpenError, match="deep"):
+            xmlsafe.check(deep, "deep.fmu")
+    assert parsed.count(good) == 1 and parsed.count(deep) == 3
