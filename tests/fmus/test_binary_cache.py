@@ -15,12 +15,9 @@ from pathlib import Path
 import pytest
 
 from fmus import build, windows
-from fmus.bundled import bundled_model_dir
-from fmus.generate import KERNEL_FILES
 from robocosim import compiler
 from robocosim.cachedir import CACHE_VARIABLE
 
-MODELS = Path(__file__).resolve().parents[1] / "cosim" / "models"
 
 
 @pytest.fixture
@@ -93,15 +90,18 @@ def test_a_cached_binary_whose_bytes_changed_is_rebuilt(counted, tmp_path):
 
 
 def _outside_model(root: Path) -> tuple[Path, Path]:
-    """(a test model that includes ``../Planar2R/model.c``, that Planar2R folder), under
-    ``root`` (tests/cosim/models/ErrorAt1s)."""
-    folder = root / "ErrorAt1s"
-    shutil.copytree(MODELS / "ErrorAt1s", folder)
-    bundled = bundled_model_dir("Planar2R")
-    shutil.copytree(bundled, root / "Planar2R")
-    for part in ("variables.toml", "robot_data.c", "robot_data.h", *KERNEL_FILES):
-        shutil.copy(bundled / part, folder)
-    return folder, root / "Planar2R"
+    """(the small test model with its start scaled by a header of a sibling folder,
+    ``#include "../Shared/scale.h"``, that sibling folder), under ``root``."""
+    folder = _model(root, "Decay")
+    shared = root / "Shared"
+    shared.mkdir()
+    (shared / "scale.h").write_text("#define DECAY_START_SCALE 1.0\n")
+    source = folder / "model.c"
+    text = source.read_text()
+    assert "m->x = m->x0;" in text
+    source.write_text('#include "../Shared/scale.h"\n' +
+                      text.replace("m->x = m->x0;", "m->x = DECAY_START_SCALE * m->x0;"))
+    return folder, shared
 
 
 def test_sources_that_include_a_file_outside_their_folder_are_cached_by_what_they_include(
@@ -116,8 +116,8 @@ def test_sources_that_include_a_file_outside_their_folder_are_cached_by_what_the
     with zipfile.ZipFile(first) as a, zipfile.ZipFile(again) as b:
         binary = next(n for n in a.namelist() if n.startswith("binaries/"))
         assert a.read(binary) == b.read(binary)
-    source = outside / "model.c"          # only the file outside the folder changes
-    source.write_bytes(source.read_bytes() + b"\n")
+    header = outside / "scale.h"          # only the file outside the folder changes
+    header.write_bytes(header.read_bytes() + b"\n")
     build.build_fmu(folder, tmp_path / "d", "2.0")
     assert len(counted) == 2 and len(_entries(tmp_path)) == 2
 
