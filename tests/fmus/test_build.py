@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
-from fmpy.validation import validate_fmu
+from tests.validation import validate_fmu
 
 from cosim.cli import main
 from fmus import build

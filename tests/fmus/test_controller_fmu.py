@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.validation import validate_fmu
+from tests.validation import validate_fmu
 
 from controller import laws
 from cosim import scenario as scenarios

@@ -11,7 +11,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
-from fmpy.validation import validate_fmu
+from tests.validation import validate_fmu
 
 from fmus.build import fmi_headers
 from tests.fmus.harness import Plant

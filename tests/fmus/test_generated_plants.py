@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
-from fmpy.validation import validate_fmu
+from tests.validation import validate_fmu
 
 from controller.robots.derive import store
 from controller.robots.loading import model_of

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 from fmpy import read_model_description
-from fmpy.validation import validate_fmu
+from tests.validation import validate_fmu
 
 from fmus import build, bundled
 from fmus.build import build_fmu

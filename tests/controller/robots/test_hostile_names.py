@@ -110,7 +110,7 @@ def test_the_plant_fmus_validate_and_compile_to_the_plain_arms_symbols(arms, tmp
     """A name that escaped into the C would add a call (system), a constructor
     (.init_array) or a symbol: the binaries have exactly the plain arm's symbols and
     sections, and the names appear in the sources only inside escaped string literals."""
-    from fmpy.validation import validate_fmu
+    from tests.validation import validate_fmu
 
     base, sentinel, names, folders = arms
     for version in ("fmi2", "fmi3"):
@@ -168,7 +168,7 @@ def test_the_exported_controller_fmu_of_the_hostile_arm_builds_loads_and_runs_no
         arms, capsys):
     """The controller FMU's own sources (config.h, variables.toml, robot_data.c) once held
     the robot's name in a C comment: a name closing it put a constructor into the binary."""
-    from fmpy.validation import validate_fmu
+    from tests.validation import validate_fmu
 
     base, sentinel, _, folders = arms
     scenario = base / "export-hostile.toml"

@@ -6,7 +6,7 @@ import zipfile
 
 import pytest
 from fmpy import read_model_description
-from fmpy.validation import validate_fmu
+from tests.validation import validate_fmu
 
 from cosim import api
 from cosim.cli import main
