@@ -8,6 +8,7 @@ testable in-process; ``entrypoint()`` only calls it.
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
 import os
 import sys
@@ -44,10 +45,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@functools.lru_cache(maxsize=1)
+def _parser() -> argparse.ArgumentParser:
+    """The parser of :func:`main`, built once per process (parsing leaves it as it was)."""
+    return build_parser()
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI on ``argv``; return the exit code (0 ok, 1 run failed, 2 bad input)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    args = _parser().parse_args(argv)
     try:
         return int(args.func(args))
     except RobocosimError as exc:

@@ -100,3 +100,13 @@ def test_a_run_killed_with_sigkill_keeps_its_time_series(tmp_path):
     assert df.notna().all().all()
     assert len(df) < 600_001                            # it was killed before the end
     assert RunFolder(out).metrics["status"] == "incomplete"
+
+
+def test_the_parser_built_once_keeps_nothing_from_one_command_line_to_the_next():
+    from cosim import cli
+
+    first = cli._parser().parse_args(["run", "controller1", "--set", "duration=1"])
+    again = cli._parser().parse_args(["run", "controller1", "--set", "duration=2"])
+    plain = cli._parser().parse_args(["run", "controller1"])
+    assert (first.sets, again.sets, plain.sets) == (["duration=1"], ["duration=2"], [])
+    assert cli._parser() is cli._parser()
