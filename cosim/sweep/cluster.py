@@ -11,6 +11,11 @@ died one more try (``allowed-failures`` 1); after that the member is a failed ro
 workers do not profile themselves, and its processes look at their event loops, their CPU
 and their memory less often than Dask's defaults (:data:`SCHEDULER_CONFIG`; on a cluster of
 your own, the preload :mod:`cosim.sweep.preload` does the same in each worker).
+
+A cluster left with no worker (all of them lost, an elastic cluster scaled to none) would
+hold a sweep's members forever: :class:`Watch` cancels the members still waiting once the
+scheduler has had no worker for :data:`NO_WORKER_S`, and they become failed rows that say so
+(and run again when the sweep is run again).
 """
 
 from __future__ import annotations
@@ -18,6 +23,8 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
+import threading
+import time
 from dataclasses import dataclass
 from typing import Any, Iterator
 
@@ -117,6 +124,59 @@ def client_for(cluster: Cluster, tasks: int) -> Iterator[Any]:
         raise ClusterError(f"could not start a local Dask cluster: {exc}") from None
     with local, Client(local) as client:
         yield client
+
+
+#: How long a sweep waits on a cluster with no worker before failing its waiting members (s).
+NO_WORKER_S = 120.0
+#: How often :class:`Watch` asks the scheduler for its workers (s).
+WATCH_PERIOD_S = 1.0
+
+
+class Watch:
+    """While open, asks ``client``'s scheduler every ``period_s`` how many workers it has;
+    once it has had none for ``bound_s``, cancels the futures that ``pending()`` returns and
+    sets :attr:`fired` (the members then fail with :attr:`message`)."""
+
+    def __init__(self, client, pending, bound_s: float | None = None,
+                 period_s: float | None = None):
+        self.client, self.pending = client, pending
+        self.bound_s = NO_WORKER_S if bound_s is None else float(bound_s)
+        self.period_s = WATCH_PERIOD_S if period_s is None else float(period_s)
+        self.fired = False
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._watch, name="robocosim-no-worker-watch",
+                                        daemon=True)
+
+    @property
+    def message(self) -> str:
+        return (f"not run: the Dask cluster had no worker for {self.bound_s:g} s, and the "
+                f"member was cancelled (it runs when the sweep is run again)")
+
+    def _watch(self) -> None:
+        since = None
+        while not self._stop.wait(self.period_s):
+            try:
+                workers = len(self.client.nthreads())
+            except Exception:  # noqa: BLE001 - a client closing under us: nothing to watch
+                return
+            now = time.monotonic()
+            if workers:
+                since = None
+                continue
+            since = now if since is None else since
+            if now - since >= self.bound_s:
+                self.fired = True
+                with contextlib.suppress(Exception):
+                    self.client.cancel(list(self.pending()))
+                return
+
+    def __enter__(self) -> "Watch":
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join(timeout=max(5.0, 2 * self.period_s))
 
 
 def lost_message(exc: Exception) -> str:

@@ -30,7 +30,7 @@ from pathlib import Path
 from cosim import scenario as scenarios
 from cosim.sweep import Member, Sweep, summary
 from cosim.sweep.definition import RECORDS
-from cosim.sweep.cluster import Cluster, client_for, lost_message
+from cosim.sweep.cluster import Cluster, Watch, client_for, lost_message
 from cosim.sweep.rows import FINAL, ONE_AT_A_TIME, table_row, write_table
 from robocosim import runfolder
 from robocosim.errors import RobocosimError, RunFolderError, SweepError
@@ -162,12 +162,14 @@ def _on_dask(client, tasks):
     futures = client.map(run_member, tasks, pure=False)
     by_key = {f.key: t for f, t in zip(futures, tasks)}
     try:
-        for future in as_completed(futures):
-            try:
-                outcome = future.result()
-            except Exception as exc:  # noqa: BLE001 - a lost worker fails its member only
-                outcome = {"status": "failed", "metrics": None, "message": lost_message(exc)}
-            yield by_key[future.key], outcome
+        with Watch(client, lambda: futures) as watch:
+            for future in as_completed(futures):
+                try:
+                    outcome = future.result()
+                except Exception as exc:  # noqa: BLE001 - a lost worker fails its member only
+                    outcome = {"status": "failed", "metrics": None,
+                               "message": watch.message if watch.fired else lost_message(exc)}
+                yield by_key[future.key], outcome
     finally:
         client.cancel(futures)
 

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from cosim import scenario as scenarios
-from cosim.sweep.cluster import lost_message
+from cosim.sweep.cluster import Watch, lost_message
 from cosim.sweep.definition import Member, Sweep
 from cosim.sweep.rows import FINAL, ONE_AT_A_TIME, frame, table_row, write_table
 from robocosim.errors import RobocosimError
@@ -288,29 +288,38 @@ def _on_dask(client, batches, window: int):
             pass
 
     try:
-        fill()
-        for future in done:
-            _, batch = pending.pop(future.key)
-            try:
-                results = future.result()
-            except Exception as exc:  # noqa: BLE001 - a lost worker fails its member only
-                if len(batch["members"]) > 1:
-                    again.extend({**batch, "members": [m]} for m in batch["members"])
-                    results = []
-                else:
-                    results = [_lost(batch, exc)]
-            del future
+        with Watch(client, lambda: [f for f, _ in tuple(pending.values())]) as watch:
             fill()
-            yield results
+            for future in done:
+                _, batch = pending.pop(future.key)
+                try:
+                    results = future.result()
+                except Exception as exc:  # noqa: BLE001 - a lost worker fails its member only
+                    if watch.fired:
+                        results = [_lost({**batch, "members": [m]}, exc, watch.message)
+                                   for m in batch["members"]]
+                    elif len(batch["members"]) > 1:
+                        again.extend({**batch, "members": [m]} for m in batch["members"])
+                        results = []
+                    else:
+                        results = [_lost(batch, exc)]
+                del future
+                if not watch.fired:
+                    fill()
+                yield results
+            if watch.fired:          # the batches never handed to the cluster
+                for batch in (*again, *batches):
+                    yield [_lost({**batch, "members": [m]}, None, watch.message)
+                           for m in batch["members"]]
     finally:
         if pending:
             client.cancel([f for f, _ in pending.values()])
 
 
-def _lost(batch: dict, exc: Exception) -> dict:
+def _lost(batch: dict, exc: Exception | None, message: str | None = None) -> dict:
     member = batch["members"][0]
     row = table_row(member, {"status": "failed", "metrics": None,
-                             "message": lost_message(exc)}, None)
+                             "message": message or lost_message(exc)}, None)
     row["base_sha256"] = batch["base_sha256"][member.base]
     return {"row": row, "ran": False}
 

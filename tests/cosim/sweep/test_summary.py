@@ -193,3 +193,37 @@ def test_cli_summary_writes_the_table_and_report_without_member_folders(tmp_path
     assert "16 members: 4 ok, 4 diverged, 8 failed" in capsys.readouterr().out
     assert (tmp_path / "out" / "report.html").is_file()
     assert not (tmp_path / "out" / "runs").exists()
+
+
+@pytest.mark.parametrize("record", ["summary", "folders"])
+def test_a_cluster_with_no_worker_fails_the_members_once_the_bound_has_passed(
+        record, tmp_path, monkeypatch):
+    """A scheduler with no worker at all: after NO_WORKER_S (here 1 s) every member is a
+    failed row that says why, in both modes; the sweep ends instead of waiting forever."""
+    import time
+
+    from distributed import Client, LocalCluster
+
+    from cosim.sweep import cluster
+
+    monkeypatch.setattr(cluster, "NO_WORKER_S", 1.0)
+    monkeypatch.setattr(cluster, "WATCH_PERIOD_S", 0.1)
+    sweep = sweeps.load(write(tmp_path, SWEEP.format(record=f'record = "{record}"')))
+    with LocalCluster(n_workers=0, processes=False, dashboard_address=None) as empty, \
+            Client(empty) as c:
+        started = time.monotonic()
+        result = run_sweep(sweep, tmp_path / "out", Cluster(client=c), progress=False)
+        waited = time.monotonic() - started
+    table = result.table
+    assert len(table) == len(sweep.members) == 16
+    assert (table["status"] == "failed").all()
+    valid = table["law.Gamma_d"] > 0            # the others are refused as scenarios first
+    if record == "summary":                     # ... in the worker, which never came
+        valid[:] = True
+    assert valid.sum() >= 8
+    assert table.loc[valid, "message"].str.startswith(
+        "not run: the Dask cluster had no worker for 1 s").all(), table["message"].tolist()
+    assert 1.0 <= waited < 60.0
+    again = run_sweep(sweep, tmp_path / "out", Cluster(workers=0), progress=False)
+    assert again.reused == 0 and (again.table["status"] == "ok").any()   # all run again
+    assert not again.table["message"].fillna("").str.startswith("not run").any()
