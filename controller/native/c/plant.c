@@ -115,21 +115,26 @@ static void rnea_at(const rc_robot *d, const double *mu, const double *body, con
                     double *tau)
 {
     const int64_t n = d->n;
+    /* each frame's position at these lengths, combined once (the rates of P, sc->V, are
+     * not used here): the same numbers as combining it anew at every use */
+    double *position = sc->V;
+    for (int64_t f = 0; f < d->nf; f++)
+        combine(d, sc->P, f, mu, position + 3 * f);
     rc_angular_velocities(d, sc->a, v, sc->W1);
     rc_accelerations(d, q, v, v, qdd, sc->a, sc->S, sc->W1, sc->W1, gravity, sc->Wd, sc->A);
     rc_fill(tau, n, 0.0);
     for (int64_t b = 0; b < d->nb; b++) {
         const int64_t f = d->body_frame[b];
-        double force[3], moment[3], pf[3];
+        double force[3], moment[3];
+        const double *pf = position + 3 * f;
         body_wrench(d, mu, body, b, sc, force, moment);
-        combine(d, sc->P, f, mu, pf);
         for (int64_t i = 0; i < n; i++) {
             if (d->path_joint[f * n + i] == 0)
                 continue;
             const int64_t fi = d->joint_frame[i];
             if (d->frame_kind[fi] == RC_REVOLUTE) {
-                double pi[3], arm[3], t[3];
-                combine(d, sc->P, fi, mu, pi);
+                double arm[3], t[3];
+                const double *pi = position + 3 * fi;
                 for (int c = 0; c < 3; c++)
                     arm[c] = pf[c] - pi[c];
                 rc_cross(arm, force, t);
